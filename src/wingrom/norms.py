@@ -1,0 +1,136 @@
+"""System norms: H-infinity (optionally band-limited) by a Hamiltonian level-set method, and H2.
+
+References
+----------
+Boyd, S., Balakrishnan, V. and Kabamba, P. (1989) A bisection method for computing
+the H-infinity norm of a transfer matrix. Math. Control Signals Systems 2, 207-219.
+Bruinsma, N. A. and Steinbuch, M. (1990) A fast algorithm to compute the
+H-infinity norm of a transfer function matrix. Systems Control Lett. 14, 287-293.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.optimize import minimize_scalar
+
+from .errors import WingromError
+from .lyapunov import lyap_chol, parse_bands
+from .system import StateSpace
+
+
+def _sigma_max(sys: StateSpace, w: np.ndarray) -> np.ndarray:
+    G = sys.freqresp(np.asarray(w, dtype=float))
+    return np.array([np.linalg.norm(G[:, :, k], 2) for k in range(G.shape[2])])
+
+
+def _hamiltonian(sys: StateSpace, gamma: float) -> np.ndarray:
+    A, B, C, D = sys.A, sys.B, sys.C, sys.D
+    m = B.shape[1]
+    R = gamma**2 * np.eye(m) - D.T @ D
+    RiDt = np.linalg.solve(R, D.T)
+    RiBt = np.linalg.solve(R, B.T)
+    Ah = A + B @ RiDt @ C
+    G = B @ RiBt
+    Hq = C.T @ (np.eye(C.shape[0]) + D @ RiDt) @ C
+    return np.block([[Ah, G], [-Hq, -Ah.T]])
+
+
+def hinf_norm(
+    sys: Any,
+    band: Any = None,
+    *,
+    rtol: float = 1e-10,
+    max_iter: int = 60,
+    return_frequency: bool = False,
+) -> float | tuple[float, float]:
+    """H-infinity norm ``max_w sigma_max(G(j w))``, over all ``w`` or within ``band``.
+
+    The level-set iteration of Bruinsma and Steinbuch: at a level ``gamma`` the purely
+    imaginary eigenvalues ``j w`` of the Hamiltonian matrix are exactly the frequencies
+    where ``gamma`` is a singular value of ``G(j w)``; the singular value is evaluated
+    between consecutive crossings (here restricted to the band), each bracket is
+    refined by a bounded scalar search, and the level is raised until no bracket
+    exceeds it. Imaginary-axis detection is deliberately loose: a spurious crossing
+    only costs an extra evaluation, a missed one would underestimate the norm.
+
+    Parameters
+    ----------
+    sys : StateSpace
+        Asymptotically stable system.
+    band : (w1, w2) or list of bands, optional
+        Frequency band(s) in rad/s; ``None`` means ``[0, inf]``.
+    rtol : float
+        Relative accuracy of the result.
+    return_frequency : bool
+        Also return the peak frequency (rad/s; ``inf`` when the peak is ``sigma(D)``).
+    """
+    if not isinstance(sys, StateSpace):
+        raise WingromError(f"sys: expected a wingrom.StateSpace, got {type(sys).__name__}")
+    sys.schur.require_stable("sys.A")
+    bands = parse_bands(band) if band is not None else [(0.0, np.inf)]
+    # candidate frequencies: band edges, poles' natural and damped frequencies
+    lam = sys.schur.eigenvalues
+    cand = [e for b in bands for e in b if np.isfinite(e)]
+    cand += list(np.abs(lam.imag)) + list(np.abs(lam))
+    cand = np.unique(np.array(cand))
+    inside = np.zeros(cand.size, dtype=bool)
+    for lo, hi in bands:
+        inside |= (cand >= lo) & (cand <= hi)
+    cand = cand[inside]
+    gamma, wpk = -1.0, np.nan
+    if cand.size:
+        sv = _sigma_max(sys, cand)
+        k = int(np.argmax(sv))
+        gamma, wpk = float(sv[k]), float(cand[k])
+    if any(np.isinf(hi) for _, hi in bands):
+        sd = float(np.linalg.norm(sys.D, 2)) if sys.D.size else 0.0
+        if sd > gamma:
+            gamma, wpk = sd, np.inf
+    if gamma <= 0:
+        return (0.0, 0.0) if return_frequency else 0.0
+    for _ in range(max_iter):
+        level = gamma * (1.0 + 2.0 * rtol)
+        H = _hamiltonian(sys, level)
+        ev = sla.eigvals(H, check_finite=False)
+        scale = max(1.0, float(np.max(np.abs(ev))))
+        imag = ev[(np.abs(ev.real) <= 1e-6 * scale) & (ev.imag >= 0)].imag
+        improved = False
+        for lo, hi in bands:
+            pts = imag[(imag > lo) & (imag < hi)]
+            if pts.size == 0:
+                continue
+            hi_f = hi if np.isfinite(hi) else max(2.0 * pts.max(), 1.0)
+            edges = np.unique(np.concatenate([[lo], pts, [hi_f]]))
+            mids = 0.5 * (edges[:-1] + edges[1:])
+            sv = _sigma_max(sys, mids)
+            k = int(np.argmax(sv))
+            if sv[k] > level:
+                a, b = edges[k], edges[k + 1]
+                res = minimize_scalar(
+                    lambda w: -_sigma_max(sys, np.array([w]))[0],
+                    bounds=(a, b),
+                    method="bounded",
+                    options={"xatol": max(1e-14 * b, 1e-300)},
+                )
+                val, wk = (-res.fun, res.x) if -res.fun > sv[k] else (sv[k], mids[k])
+                if val > gamma:
+                    gamma, wpk = float(val), float(wk)
+                    improved = True
+        if not improved:
+            break
+    return (gamma, wpk) if return_frequency else gamma
+
+
+def h2_norm(sys: Any) -> float:
+    """H2 norm ``sqrt(trace(C P C^T))`` from the Cholesky factor of ``P`` (``inf`` if D != 0)."""
+    if not isinstance(sys, StateSpace):
+        raise WingromError(f"sys: expected a wingrom.StateSpace, got {type(sys).__name__}")
+    sys.schur.require_stable("sys.A")
+    if np.any(sys.D != 0):
+        return float("inf")
+    if sys.n == 0:
+        return 0.0
+    return float(np.linalg.norm(sys.C @ lyap_chol(sys.schur, sys.B), "fro"))
