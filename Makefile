@@ -25,6 +25,7 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_reduce.py
+	$(BIN)/python benchmarks/bench_wing.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info

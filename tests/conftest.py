@@ -88,4 +88,8 @@ def read_slicot_res(name: str) -> dict[str, np.ndarray]:
             tail = [t for t in toks if _isnum(t)]
             if "=" in line and tail:
                 out[key].append([_num(t) for t in tail])
-    return {k: np.array(v, dtype=object if len({len(r) for r in v}) > 1 else float) for k, v in out.items() if v}
+    return {
+        k: np.array(v, dtype=object if len({len(r) for r in v}) > 1 else float)
+        for k, v in out.items()
+        if v
+    }

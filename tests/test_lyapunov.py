@@ -38,7 +38,9 @@ def test_lyap_chol_solves_both_equations(seed):
     L = lyap_chol(sf, C, observability=True)
     Q = L @ L.T
     np.testing.assert_allclose(P, sla.solve_continuous_lyapunov(A, -B @ B.T), rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(Q, sla.solve_continuous_lyapunov(A.T, -C.T @ C), rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(
+        Q, sla.solve_continuous_lyapunov(A.T, -C.T @ C), rtol=1e-9, atol=1e-12
+    )
 
 
 def test_lyap_chol_rejects_unstable():
@@ -48,7 +50,9 @@ def test_lyap_chol_rejects_unstable():
 
 def _quad_S(A, w):
     n = A.shape[0]
-    val, _ = quad_vec(lambda v: np.linalg.inv(1j * v * np.eye(n) - A).real, -w, w, epsabs=1e-14, epsrel=1e-13)
+    val, _ = quad_vec(
+        lambda v: np.linalg.inv(1j * v * np.eye(n) - A).real, -w, w, epsabs=1e-14, epsrel=1e-13
+    )
     return val / (2 * np.pi)
 
 

@@ -24,7 +24,9 @@ def _markov(sys, k=6):
 
 def _slycot_hsv(sys):
     n, m, p = sys.n, sys.ninputs, sys.noutputs
-    *_, hsv = slycot.ab09ad("C", "B", "N", n, m, p, sys.A.copy(), sys.B.copy(), sys.C.copy(), nr=1, tol=0.0)
+    *_, hsv = slycot.ab09ad(
+        "C", "B", "N", n, m, p, sys.A.copy(), sys.B.copy(), sys.C.copy(), nr=1, tol=0.0
+    )
     return hsv
 
 
@@ -49,15 +51,21 @@ def test_ab09ad_example_reproduced():
     sys = ab09_example_system()
     res = read_slicot_res("AB09AD")
     bal = wr.Balancer(sys, "bt")
-    np.testing.assert_allclose(bal.hsv, res["The Hankel singular values HSV are"].ravel(), atol=6e-5)
+    np.testing.assert_allclose(
+        bal.hsv, res["The Hankel singular values HSV are"].ravel(), atol=6e-5
+    )
     rom = bal.reduce(5)
     ref = wr.StateSpace(
         res["The reduced state dynamics matrix Ar is"],
         res["The reduced input/state matrix Br is"],
         res["The reduced state/output matrix Cr is"],
     )
-    np.testing.assert_allclose(_markov(rom, 4), _markov(ref, 4), atol=2e-3 * np.abs(_markov(ref, 4)).max())
-    np.testing.assert_allclose(np.sort_complex(rom.poles()), np.sort_complex(ref.poles()), atol=2e-4)
+    np.testing.assert_allclose(
+        _markov(rom, 4), _markov(ref, 4), atol=2e-3 * np.abs(_markov(ref, 4)).max()
+    )
+    np.testing.assert_allclose(
+        np.sort_complex(rom.poles()), np.sort_complex(ref.poles()), atol=2e-4
+    )
 
 
 def test_ab09bd_example_reproduced():
@@ -219,7 +227,7 @@ def stiff_mimo(draw):
     rng = np.random.default_rng(seed)
     wn = 10.0 ** rng.uniform(0, 5, k)  # natural frequencies over five decades
     zeta = rng.uniform(0.001, 0.05, k)  # 0.1 % to 5 % damping
-    blocks = [np.array([[0.0, 1.0], [-w**2, -2 * z * w]]) for w, z in zip(wn, zeta)]
+    blocks = [np.array([[0.0, 1.0], [-(w**2), -2 * z * w]]) for w, z in zip(wn, zeta, strict=True)]
     A = np.zeros((2 * k, 2 * k))
     for i, b in enumerate(blocks):
         A[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = b
@@ -267,7 +275,9 @@ def _sys():
         (lambda: wr.Balancer(_sys(), "flbt", (0, 1)).reduce(tol=1e-3), wr.OrderError, "tol"),
         (lambda: wr.Balancer(_sys()).reduce(energy=1.5), wr.OrderError, "energy"),
         (
-            lambda: wr.Balancer(wr.StateSpace(np.diag([-1.0, 2.0]), np.ones((2, 1)), np.ones((1, 2)))),
+            lambda: wr.Balancer(
+                wr.StateSpace(np.diag([-1.0, 2.0]), np.ones((2, 1)), np.ones((1, 2)))
+            ),
             wr.UnstableSystemError,
             "sys.A",
         ),
@@ -277,7 +287,13 @@ def _sys():
             "B",
         ),
         (lambda: wr.Balancer("not a system"), wr.WingromError, "sys"),
-        (lambda: wr.reduce(_sys(), 3, method="modal", band=(0, 1)).n and wr.modal_reduce(_sys(), 0), wr.OrderError, "order"),
+        (
+            lambda: (
+                wr.reduce(_sys(), 3, method="modal", band=(0, 1)).n and wr.modal_reduce(_sys(), 0)
+            ),
+            wr.OrderError,
+            "order",
+        ),
         (lambda: wr.Balancer(_sys(), rank_tol=-1.0), wr.WingromError, "rank_tol"),
     ],
 )

@@ -25,8 +25,8 @@ from .reduction import Balancer, modal_reduce, reduce
 from .system import StateSpace, load
 
 __all__ = [
-    "BandError",
     "Balancer",
+    "BandError",
     "ConfigError",
     "EstimationError",
     "FileFormatError",

@@ -32,6 +32,7 @@ algorithms for the matrix logarithm. SIAM J. Sci. Comput. 34(4), C153-C169.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -55,18 +56,27 @@ Band = tuple[float, float]
 
 @dataclass(frozen=True, eq=False)
 class SchurForm:
-    """Real Schur factorisation ``A = U T U^T`` and its derived data."""
+    """Real Schur factorisation of a diagonally balanced ``A``.
+
+    ``A = D U T U^T D^{-1}`` with ``D = diag(d)`` from LAPACK ``gebal`` (scaling only, no
+    permutation). The scaling keeps badly scaled first-order structural models (unit
+    blocks beside ``omega^2 ~ 1e10``) accurate: an orthogonal Schur basis of the
+    unscaled matrix would mix those scales. Users of the form map ``B -> D^{-1} B``,
+    ``C -> C D`` and results back.
+    """
 
     T: np.ndarray
     U: np.ndarray
+    d: np.ndarray
 
     @classmethod
     def of(cls, A: np.ndarray) -> SchurForm:
         A = np.asarray(A, dtype=float)
         if A.size == 0:
-            return cls(np.zeros((0, 0)), np.zeros((0, 0)))
-        T, U = sla.schur(A, output="real", check_finite=False)
-        return cls(T, U)
+            return cls(np.zeros((0, 0)), np.zeros((0, 0)), np.ones(0))
+        Ab, (d, _) = sla.matrix_balance(A, permute=False, separate=True)
+        T, U = sla.schur(Ab, output="real", check_finite=False)
+        return cls(T, U, np.asarray(d, dtype=float))
 
     @property
     def n(self) -> int:
@@ -102,7 +112,11 @@ class SchurForm:
         Lets observability equations run through the same (faster) SB03OD path as
         controllability ones, with no second factorisation.
         """
-        return SchurForm(np.ascontiguousarray(self.T.T[::-1, ::-1]), np.ascontiguousarray(self.U[:, ::-1]))
+        return SchurForm(
+            np.ascontiguousarray(self.T.T[::-1, ::-1]),
+            np.ascontiguousarray(self.U[:, ::-1]),
+            1.0 / self.d,
+        )
 
     def require_stable(self, what: str = "A") -> None:
         """Raise :class:`UnstableSystemError` unless every eigenvalue has Re < 0."""
@@ -141,12 +155,13 @@ def lyap_chol(sf: SchurForm, B: np.ndarray, *, observability: bool = False) -> n
     if m > n:  # B B^T = R^T R with R from a QR of B^T: same equation, n columns
         rhs = sla.qr(rhs.T, mode="r", check_finite=False)[0][:n].T
         m = n
+    rhs = rhs / sf.d[:, None]
     work = np.zeros((n, n), order="F")
     work[:, :m] = rhs
     U, scale, _ = slycot.sb03od(
         n, m, np.array(sf.T, order="F"), np.array(sf.U, order="F"), work, "C", fact="F", trans="T"
     )
-    R = np.triu(U[:n, :n]) / scale  # trans='T': P = U U^T
+    R = (sf.d[:, None] * np.triu(U[:n, :n])) / scale  # trans='T': P = U U^T
     if not np.all(np.isfinite(R)):
         raise NonFiniteError("A: Lyapunov solution overflowed; the system is badly scaled")
     return R
@@ -180,12 +195,10 @@ def parse_bands(band: object, *, name: str = "band") -> list[Band]:
                 "(the mirrored negative band is included automatically)"
             )
         if not w2 > w1:
-            raise BandError(
-                f"{name}: band {item!r} is empty or inverted; need w1 < w2 (rad/s)"
-            )
+            raise BandError(f"{name}: band {item!r} is empty or inverted; need w1 < w2 (rad/s)")
         out.append((w1, w2))
     out.sort()
-    for (_, hi), (lo, _) in zip(out, out[1:], strict=False):
+    for (_, hi), (lo, _) in itertools.pairwise(out):
         if lo < hi:
             raise BandError(f"{name}: bands overlap ({out}); merge them into one")
     return out
@@ -214,10 +227,12 @@ def band_integral(sf: SchurForm, bands: Sequence[Band]) -> np.ndarray:
             if not np.all(np.isfinite(Lt)):
                 raise NonFiniteError(f"band: matrix logarithm failed at w={w:g} rad/s")
             acc += sign * ((Z @ Lt) @ Z.conj().T).imag / np.pi
-    return acc
+    return (sf.d[:, None] * acc) / sf.d[None, :]
 
 
-def split_rhs(F: np.ndarray, G: np.ndarray, *, rtol: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+def split_rhs(
+    F: np.ndarray, G: np.ndarray, *, rtol: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Split ``X = F G^T + G F^T`` into ``X = P P^T - N N^T`` with thin factors.
 
     ``F, G`` are ``n x m``. A QR factorisation of ``[F, G]`` reduces the symmetric

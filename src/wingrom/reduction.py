@@ -92,10 +92,14 @@ def _check_full_rank(M: np.ndarray, name: str) -> None:
             f"remove redundant {'inputs' if name == 'B' else 'outputs'} (dependent columns) first"
         )
     if s.size and s[0] == 0:
-        raise RankError(f"{name}: is zero; the system has no {'inputs' if name == 'B' else 'outputs'}")
+        raise RankError(
+            f"{name}: is zero; the system has no {'inputs' if name == 'B' else 'outputs'}"
+        )
 
 
-def _absolute_factor(Zp: np.ndarray, Zn: np.ndarray, rtol: float) -> tuple[np.ndarray, tuple[int, int]]:
+def _absolute_factor(
+    Zp: np.ndarray, Zn: np.ndarray, rtol: float
+) -> tuple[np.ndarray, tuple[int, int]]:
     """Factor ``F`` with ``F F^T = |Zp Zp^T - Zn Zn^T|`` and the inertia (n+, n-).
 
     Computed from the factors (QR of ``[Zp, Zn]`` then a symmetric eigenproblem of its
@@ -186,15 +190,17 @@ class Balancer:
         )
         if self.method == "bt":
             if band is not None:
-                raise MethodError("band: method 'bt' uses infinite Gramians; drop band or use 'mflmr'")
+                raise MethodError(
+                    "band: method 'bt' uses infinite Gramians; drop band or use 'mflmr'"
+                )
             self.bands = None
         else:
             self.bands = parse_bands(band)
         _check_full_rank(self.sys.B, "B")
         _check_full_rank(self.sys.C, "C")
-        self.sys.schur.require_stable("sys.A")
         self._work = _equilibrated(self.sys) if equilibrate else self.sys
-        self.schur: SchurForm = self._work.schur
+        self.schur: SchurForm = self._work.schur  # the one factorisation every solve reuses
+        self.schur.require_stable("sys.A")
         self.inertia: dict[str, tuple[int, int]] | None = None
         self.factors = self._factors()
         Zc, Zo = self.factors.Zc, self.factors.Zo
@@ -335,7 +341,6 @@ class Balancer:
         if balancing not in ("sr", "bfsr"):
             raise MethodError(f"balancing: unknown value {balancing!r}; use 'sr' or 'bfsr'")
         A, B, C, D = self._work.A, self._work.B, self._work.C, self._work.D
-        Ab, Bb, Cb = self.balanced_realization()
         if elim == "truncate" and balancing == "bfsr":
             W, T = self.projection(r)
             T = sla.qr(T, mode="economic")[0]
@@ -343,10 +348,15 @@ class Balancer:
             E = W.T @ T
             Ar, Br = np.linalg.solve(E, W.T @ A @ T), np.linalg.solve(E, W.T @ B)
             Cr, Dr = C @ T, D.copy()
+        elif elim == "truncate" and self._balanced is None:
+            W, T = self.projection(r)
+            Ar, Br, Cr, Dr = W.T @ A @ T, W.T @ B, C @ T, D.copy()
         elif elim == "truncate" or r == self.nmin:
             # the leading block of the balanced realisation is the truncated model (eq 19)
+            Ab, Bb, Cb = self.balanced_realization()
             Ar, Br, Cr, Dr = Ab[:r, :r], Bb[:r], Cb[:, :r], D.copy()
         else:
+            Ab, Bb, Cb = self.balanced_realization()
             A11, A12 = Ab[:r, :r], Ab[:r, r:]
             A21, A22 = Ab[r:, :r], Ab[r:, r:]
             lu = sla.lu_factor(A22, check_finite=False)
@@ -451,7 +461,7 @@ def modal_reduce(
     T11, T12, T22 = Ts[:r, :r], Ts[:r, r:], Ts[r:, r:]
     # T11 X - X T22 = -T12 decouples the kept block
     X = sla.solve_sylvester(T11, -T22, -T12)
-    Bt, Ct = Us.T @ sys.B, sys.C @ Us
+    Bt, Ct = Us.T @ (sys.B / sf.d[:, None]), (sys.C * sf.d) @ Us
     Br = Bt[:r] - X @ Bt[r:]
     Cr = Ct[:, :r]
     Dr = sys.D.copy()

@@ -88,9 +88,7 @@ class StateSpace:
             object.__setattr__(self, name, arr)
         object.__setattr__(self, "state_names", _names(self.state_names, n, "state_names", "x"))
         object.__setattr__(self, "input_names", _names(self.input_names, m, "input_names", "u"))
-        object.__setattr__(
-            self, "output_names", _names(self.output_names, p, "output_names", "y")
-        )
+        object.__setattr__(self, "output_names", _names(self.output_names, p, "output_names", "y"))
 
     # ------------------------------------------------------------------ sizes
     @property
@@ -152,8 +150,8 @@ class StateSpace:
             return out
         sf = self.schur
         T, Z = sf.complex_form
-        Bt = Z.conj().T @ self.B
-        Ct = self.C @ Z
+        Bt = Z.conj().T @ (self.B / sf.d[:, None])
+        Ct = (self.C * sf.d) @ Z
         eye = np.eye(self.n)
         for k, sk in enumerate(s):
             X = sla.solve_triangular(sk * eye - T, Bt, check_finite=False)
@@ -329,7 +327,9 @@ def load(path: str | os.PathLike[str]) -> StateSpace:
         Cq = real_matrix(_as_dense(data["C"]), f"{path.name}:C")
         nq = M.shape[0]
         lu = sla.lu_factor(M)
-        A = np.block([[np.zeros((nq, nq)), np.eye(nq)], [-sla.lu_solve(lu, K), -sla.lu_solve(lu, Dmp)]])
+        A = np.block(
+            [[np.zeros((nq, nq)), np.eye(nq)], [-sla.lu_solve(lu, K), -sla.lu_solve(lu, Dmp)]]
+        )
         B = np.vstack([np.zeros_like(Bq), sla.lu_solve(lu, Bq)])
         C = np.hstack([Cq, np.zeros_like(Cq)])
         return StateSpace(A, B, C)
