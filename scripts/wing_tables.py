@@ -40,19 +40,7 @@ def main() -> None:
         w = aero.Wing.seed(n_sections=n)
         r = aero.flutter(w, speeds=np.linspace(20.0, 120.0, 101))
         lines.append(f"| {n} | {14 * n} | {r.speed:.3f} | {r.frequency / (2 * np.pi):.3f} |")
-    g = aero.Wing.uniform(
-        semispan=6.096,
-        chord=1.8288,
-        n_sections=20,
-        a=-0.34,
-        x_alpha=0.2,
-        mass=35.71,
-        I_alpha=8.64,
-        EI_flap=9.77e6,
-        EI_chord=9.77e8,
-        GJ=0.987e6,
-        EA=1e10,
-    )
+    g = aero.Wing.goland()
     r = aero.flutter(g, rho=1.225, speeds=np.linspace(50, 250, 81))
     lines += [
         "",

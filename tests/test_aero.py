@@ -116,19 +116,7 @@ def test_coupled_bending_torsion_against_fine_mesh():
 
 def test_goland_wing_flutter():
     """Goland (1945) wing: 137.2 m/s, 70.7 rad/s (Patil, Hodges and Cesnik 2001, Table 2)."""
-    g = aero.Wing.uniform(
-        semispan=6.096,
-        chord=1.8288,
-        n_sections=20,
-        a=-0.34,
-        x_alpha=0.2,
-        mass=35.71,
-        I_alpha=8.64,
-        EI_flap=9.77e6,
-        EI_chord=9.77e8,
-        GJ=0.987e6,
-        EA=1e10,
-    )
+    g = aero.Wing.goland()
     res = aero.flutter(g, rho=1.225, speeds=np.linspace(50, 250, 81))
     assert res.kind == "flutter"
     assert res.speed == pytest.approx(137.2, rel=0.02)

@@ -544,6 +544,29 @@ class Wing:
             EA=7.0e6,
         )._renamed("seed")
 
+    @classmethod
+    def goland(cls, *, n_sections: int = 20) -> Wing:
+        """The Goland (1945) wing in SI units, the classical strip-theory flutter benchmark.
+
+        6.096 m semi-span, 1.8288 m chord, elastic axis at 33 % and CG at 43 % chord,
+        35.71 kg/m, 8.64 kg m about the elastic axis, EI 9.77e6 N m^2, GJ 0.987e6 N m^2
+        (Patil, Hodges and Cesnik 2001, J. Aircraft 38(1), Table 1); chord bending and
+        extension are made rigid-like. Published flutter: 137.2 m/s at 70.7 rad/s.
+        """
+        return cls.uniform(
+            semispan=6.096,
+            chord=1.8288,
+            n_sections=n_sections,
+            a=-0.34,
+            x_alpha=0.2,
+            mass=35.71,
+            I_alpha=8.64,
+            EI_flap=9.77e6,
+            EI_chord=9.77e8,
+            GJ=0.987e6,
+            EA=1e10,
+        )._renamed("goland")
+
     def _renamed(self, name: str) -> Wing:
         return replace(self, name=name)
 

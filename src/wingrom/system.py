@@ -10,6 +10,7 @@ computation reuses.
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -350,7 +351,9 @@ def load(path: str | os.PathLike[str]) -> StateSpace:
         raise FileFormatError(f"path: {path.name}:B has shape {B.shape}, expected n rows")
     if "E" in data:
         E = real_matrix(_as_dense(data["E"]), f"{path.name}:E")
-        lu, piv = sla.lu_factor(E, check_finite=False)
+        with warnings.catch_warnings():  # singular E is reported below as our own error
+            warnings.simplefilter("ignore", sla.LinAlgWarning)
+            lu, piv = sla.lu_factor(E, check_finite=False)
         d = np.abs(np.diag(lu))
         if d.min() <= np.finfo(float).eps * max(d.max(), 1.0) * E.shape[0]:
             raise FileFormatError(
