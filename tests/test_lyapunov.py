@@ -7,7 +7,7 @@ from conftest import SLICOT, read_slicot_dat, read_slicot_res
 from scipy.integrate import quad_vec
 
 import wingrom as wr
-from wingrom.lyapunov import band_integral, lyap_chol, parse_bands, split_rhs
+from wingrom.lyapunov import band_apply, band_integral, lyap_chol, parse_bands, split_rhs
 
 
 def _random_stable(n, m, p, seed):
@@ -108,6 +108,19 @@ def test_frequency_limited_gramian_matches_quadrature(bands):
     Lp, Ln = lyap_chol(sf, Qp.T, observability=True), lyap_chol(sf, Qn.T, observability=True)
     assert np.linalg.norm(Lp @ Lp.T - Ln @ Ln.T - ref_o) <= 1e-7 * np.linalg.norm(ref_o)
     np.testing.assert_allclose(So, S.T, atol=1e-12)
+
+
+def test_band_apply_equals_full_matrix_product():
+    A, B, C = _random_stable(15, 2, 3, 7)
+    A = np.diag(10.0 ** np.linspace(0, 4, 15)) @ A  # badly scaled rows exercise the gebal scaling
+    A -= (np.max(np.linalg.eigvals(A).real) + 0.5) * np.eye(15)
+    sf = wr.SchurForm.of(A)
+    bands = [(0.0, 3.0), (10.0, np.inf)]
+    S = band_integral(sf, bands)
+    SB, SC = band_apply(sf, bands, B, C.T)
+    np.testing.assert_allclose(SB, S @ B, rtol=1e-10, atol=1e-12 * np.abs(S @ B).max())
+    ref = S.T @ C.T
+    np.testing.assert_allclose(SC, ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())
 
 
 def test_split_rhs_reconstructs_indefinite_matrix():

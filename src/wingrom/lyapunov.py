@@ -230,6 +230,38 @@ def band_integral(sf: SchurForm, bands: Sequence[Band]) -> np.ndarray:
     return (sf.d[:, None] * acc) / sf.d[None, :]
 
 
+def band_apply(
+    sf: SchurForm, bands: Sequence[Band], X: np.ndarray, Y: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(S_Omega X, S_Omega^T Y)`` for thin real ``X, Y``, without forming ``S_Omega``.
+
+    Same definition as :func:`band_integral`; one triangular logarithm per band edge
+    serves both products, each applied in ``O(n^2 m)``.
+    """
+    sf.require_stable()
+    n = sf.n
+    Tc, Z = sf.complex_form
+    # S = D S~ D^{-1}, S^T = D^{-1} S~^T D, S~ = Im(Z L Z^H)/pi, S~^T = Im(conj(Z) L^T Z^T)/pi
+    Xs = np.asarray(X, dtype=float).reshape(n, -1) / sf.d[:, None]
+    Ys = np.asarray(Y, dtype=float).reshape(n, -1) * sf.d[:, None]
+    ax, ay = np.zeros_like(Xs), np.zeros_like(Ys)
+    eye = np.eye(n)
+    for w1, w2 in bands:
+        for w, sign in ((w2, 1.0), (w1, -1.0)):
+            if w == 0.0:
+                continue
+            if np.isinf(w):
+                ax += sign * 0.5 * Xs
+                ay += sign * 0.5 * Ys
+                continue
+            Lt = _logm_impl(1j * w * eye - Tc)
+            if not np.all(np.isfinite(Lt)):
+                raise NonFiniteError(f"band: matrix logarithm failed at w={w:g} rad/s")
+            ax += sign * (Z @ (Lt @ (Z.conj().T @ Xs))).imag / np.pi
+            ay += sign * (Z.conj() @ (Lt.T @ (Z.T @ Ys))).imag / np.pi
+    return ax * sf.d[:, None], ay / sf.d[:, None]
+
+
 def split_rhs(
     F: np.ndarray, G: np.ndarray, *, rtol: float | None = None
 ) -> tuple[np.ndarray, np.ndarray]:

@@ -54,7 +54,7 @@ import slycot
 
 from ._checks import integer, positive_float
 from .errors import IndefiniteGramianWarning, MethodError, OrderError, RankError, WingromError
-from .lyapunov import SchurForm, band_integral, lyap_chol, parse_bands, split_rhs
+from .lyapunov import SchurForm, band_apply, lyap_chol, parse_bands, split_rhs
 from .system import StateSpace
 
 GRAMIAN_METHODS = ("bt", "flbt", "mflmr", "mflmr-seed")
@@ -215,11 +215,11 @@ class Balancer:
         sf, B, C = self.schur, self._work.B, self._work.C
         if self.method == "bt":
             return GramianFactors(lyap_chol(sf, B), lyap_chol(sf, C, observability=True))
-        S = band_integral(sf, self.bands)
         # Indefinite right-hand sides of the frequency-limited Lyapunov equations:
         #   A P + P A^T + (S B B^T + B B^T S^T) = 0,  A^T Q + Q A + (S^T C^T C + C^T C S) = 0
-        Pc, Nc = split_rhs(S @ B, B)
-        Po, No = split_rhs(S.T @ C.T, C.T)
+        SB, SC = band_apply(sf, self.bands, B, C.T)
+        Pc, Nc = split_rhs(SB, B)
+        Po, No = split_rhs(SC, C.T)
         if self.method == "mflmr":
             Bh = np.hstack([Pc, Nc])
             Ch = np.hstack([Po, No]).T
