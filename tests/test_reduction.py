@@ -274,6 +274,7 @@ def _sys():
         (lambda: wr.Balancer(_sys()).reduce(3, balancing="x"), wr.MethodError, "balancing"),
         (lambda: wr.Balancer(_sys(), "flbt", (0, 1)).reduce(tol=1e-3), wr.OrderError, "tol"),
         (lambda: wr.Balancer(_sys()).reduce(energy=1.5), wr.OrderError, "energy"),
+        (lambda: wr.Balancer(_sys()).reduce(energy=1 - 1e-15), wr.OrderError, "energy"),
         (
             lambda: wr.Balancer(
                 wr.StateSpace(np.diag([-1.0, 2.0]), np.ones((2, 1)), np.ones((1, 2)))

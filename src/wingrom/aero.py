@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -631,7 +632,7 @@ class Wing:
         """
         z = positive_float(zeta, "zeta", allow_zero=True)
         if damping == "modal":
-            w2, Phi = sla.eigh(self.K, self.M)
+            w2, Phi = self._modes
             wn = np.sqrt(np.maximum(w2, 0.0))
             MP = self.M @ Phi
             return MP @ np.diag(2 * z * wn) @ MP.T
@@ -641,7 +642,12 @@ class Wing:
 
     def natural_frequencies(self) -> np.ndarray:
         """Undamped structural natural frequencies (rad/s), ascending."""
-        return np.sqrt(np.maximum(sla.eigh(self.K, self.M, eigvals_only=True), 0.0))
+        return np.sqrt(np.maximum(self._modes[0], 0.0))
+
+    @cached_property
+    def _modes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Mass-normalised structural modes ``(omega^2, Phi)``; solved once per wing."""
+        return sla.eigh(self.K, self.M)
 
     def output_names(self) -> list[str]:
         """Every selectable output name."""

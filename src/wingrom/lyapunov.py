@@ -13,6 +13,7 @@ Everything here works from a single real Schur form ``A = U T U^T``
   inverse scaling-and-squaring algorithm of Al-Mohy and Higham (2012), which,
   unlike a Parlett recurrence, is unaffected by the repeated eigenvalues of a
   wing's aerodynamic lag states.
+* :func:`band_apply` applies it to ``B`` and ``C^T`` without forming it.
 * :func:`split_rhs` splits the indefinite right-hand side
   ``S B B^T + B B^T S^T`` (paper eq 8 in Lyapunov form) into
   ``B+ B+^T - B- B-^T`` from a QR factorisation of ``[B, S B]`` and a
@@ -209,25 +210,11 @@ def band_integral(sf: SchurForm, bands: Sequence[Band]) -> np.ndarray:
 
     ``S(w) = (1/2pi) int_{-w}^{w} (j nu I - A)^{-1} d nu = (1/pi) Im log(j w I - A)``
     for stable ``A`` (the principal logarithm; every eigenvalue of ``j w I - A`` lies in
-    the open right half-plane). ``S(0) = 0`` and ``S(inf) = I/2``.
+    the open right half-plane). ``S(0) = 0`` and ``S(inf) = I/2``. The reductions need
+    only ``S B`` and ``S^T C^T`` (:func:`band_apply`); the full matrix is for inspection.
     """
-    sf.require_stable()
     n = sf.n
-    Tc, Z = sf.complex_form
-    acc = np.zeros((n, n))
-    eye = np.eye(n)
-    for w1, w2 in bands:
-        for w, sign in ((w2, 1.0), (w1, -1.0)):
-            if w == 0.0:
-                continue
-            if np.isinf(w):
-                acc += sign * 0.5 * eye
-                continue
-            Lt = _logm_impl(1j * w * eye - Tc)
-            if not np.all(np.isfinite(Lt)):
-                raise NonFiniteError(f"band: matrix logarithm failed at w={w:g} rad/s")
-            acc += sign * ((Z @ Lt) @ Z.conj().T).imag / np.pi
-    return (sf.d[:, None] * acc) / sf.d[None, :]
+    return band_apply(sf, bands, np.eye(n), np.zeros((n, 0)))[0]
 
 
 def band_apply(
@@ -262,32 +249,38 @@ def band_apply(
     return ax * sf.d[:, None], ay / sf.d[:, None]
 
 
-def split_rhs(
-    F: np.ndarray, G: np.ndarray, *, rtol: float | None = None
+def signed_split(
+    F: np.ndarray, J: np.ndarray, *, rtol: float | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Split ``X = F G^T + G F^T`` into ``X = P P^T - N N^T`` with thin factors.
+    """Split ``X = F J F^T`` (``J`` symmetric, small) into ``X = P P^T - N N^T``.
 
-    ``F, G`` are ``n x m``. A QR factorisation of ``[F, G]`` reduces the symmetric
-    eigenproblem to ``2m x 2m``; eigenvalues below ``rtol * max|eig|`` are dropped
-    (they are zero in exact arithmetic when ``X`` has lower rank).
-    Returns ``(P, N)`` with ``P`` holding ``U sqrt(lambda)`` for the positive and ``N``
-    ``U sqrt(|lambda|)`` for the negative eigenvalues of ``X``.
+    A QR factorisation ``F = Q R`` reduces the eigenproblem of ``X`` to that of
+    ``R J R^T`` (at most ``k x k`` for ``k`` columns), so ``X`` is never formed.
+    Eigenvalues below ``rtol * max|eig|`` (default ``max(n, k) * eps``) are rounding
+    and are dropped. ``P = U sqrt(lambda)`` over the positive eigenpairs, ``N`` over the
+    negative ones.
     """
-    n, m = F.shape
-    Q, R = sla.qr(np.hstack([F, G]), mode="economic", check_finite=False)
-    k = R.shape[0]
-    J = np.zeros((2 * m, 2 * m))
-    J[:m, m:] = np.eye(m)
-    J[m:, :m] = np.eye(m)
+    n, k = F.shape
+    Q, R = sla.qr(F, mode="economic", check_finite=False)
     small = R @ J @ R.T
-    small = 0.5 * (small + small.T)
-    lam, V = np.linalg.eigh(small)
+    lam, V = np.linalg.eigh(0.5 * (small + small.T))
     if rtol is None:
-        rtol = max(n, 2 * m) * np.finfo(float).eps
+        rtol = max(n, k) * np.finfo(float).eps
     scale = np.max(np.abs(lam)) if lam.size else 0.0
     keep_pos = lam > rtol * scale
     keep_neg = lam < -rtol * scale
-    QV = Q[:, :k] @ V
-    P = QV[:, keep_pos] * np.sqrt(lam[keep_pos])
-    N = QV[:, keep_neg] * np.sqrt(-lam[keep_neg])
-    return P, N
+    QV = Q @ V
+    return QV[:, keep_pos] * np.sqrt(lam[keep_pos]), QV[:, keep_neg] * np.sqrt(-lam[keep_neg])
+
+
+def split_rhs(
+    F: np.ndarray, G: np.ndarray, *, rtol: float | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Split ``X = F G^T + G F^T`` (``F, G`` thin, ``n x m``) into ``P P^T - N N^T``.
+
+    The right-hand sides of the frequency-limited Lyapunov equations (eq 8) have this
+    form with inertia ``(m, m)``; see :func:`signed_split`.
+    """
+    m = F.shape[1]
+    J = np.block([[np.zeros((m, m)), np.eye(m)], [np.eye(m), np.zeros((m, m))]])
+    return signed_split(np.hstack([F, G]), J, rtol=rtol)

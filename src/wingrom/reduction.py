@@ -50,11 +50,17 @@ from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
-import slycot
 
 from ._checks import integer, positive_float
 from .errors import IndefiniteGramianWarning, MethodError, OrderError, RankError, WingromError
-from .lyapunov import SchurForm, band_apply, lyap_chol, parse_bands, split_rhs
+from .lyapunov import (
+    SchurForm,
+    band_apply,
+    lyap_chol,
+    parse_bands,
+    signed_split,
+    split_rhs,
+)
 from .system import StateSpace
 
 GRAMIAN_METHODS = ("bt", "flbt", "mflmr", "mflmr-seed")
@@ -102,26 +108,11 @@ def _absolute_factor(
 ) -> tuple[np.ndarray, tuple[int, int]]:
     """Factor ``F`` with ``F F^T = |Zp Zp^T - Zn Zn^T|`` and the inertia (n+, n-).
 
-    Computed from the factors (QR of ``[Zp, Zn]`` then a symmetric eigenproblem of its
-    triangular factor), so the difference is never formed.
+    From the factors (:func:`~wingrom.lyapunov.signed_split`): the difference is never formed.
     """
-    k = Zp.shape[1]
-    Q, R = sla.qr(np.hstack([Zp, Zn]), mode="economic", check_finite=False)
-    sig = np.concatenate([np.ones(k), -np.ones(Zn.shape[1])])
-    M = (R * sig) @ R.T
-    lam, V = np.linalg.eigh(0.5 * (M + M.T))
-    big = np.max(np.abs(lam)) if lam.size else 0.0
-    keep = np.abs(lam) > rtol * big
-    F = (Q @ V[:, keep]) * np.sqrt(np.abs(lam[keep]))
-    inertia = (int(np.sum(lam[keep] > 0)), int(np.sum(lam[keep] < 0)))
-    return F, inertia
-
-
-def _equilibrated(sys: StateSpace) -> StateSpace:
-    """Diagonally scaled copy of ``sys`` (SLICOT TB01ID, job 'A'); same transfer function."""
-    n, m, p = sys.n, sys.ninputs, sys.noutputs
-    _, A, B, C, _ = slycot.tb01id(n, m, p, 0.0, sys.A.copy(), sys.B.copy(), sys.C.copy(), job="A")
-    return StateSpace(A, B, C, sys.D)
+    sig = np.concatenate([np.ones(Zp.shape[1]), -np.ones(Zn.shape[1])])
+    P, N = signed_split(np.hstack([Zp, Zn]), np.diag(sig), rtol=rtol)
+    return np.hstack([P, N]), (P.shape[1], N.shape[1])
 
 
 @dataclass(frozen=True)
@@ -198,7 +189,7 @@ class Balancer:
             self.bands = parse_bands(band)
         _check_full_rank(self.sys.B, "B")
         _check_full_rank(self.sys.C, "C")
-        self._work = _equilibrated(self.sys) if equilibrate else self.sys
+        self._work = self.sys.equilibrated if equilibrate else self.sys
         self.schur: SchurForm = self._work.schur  # the one factorisation every solve reuses
         self.schur.require_stable("sys.A")
         self.inertia: dict[str, tuple[int, int]] | None = None
@@ -268,7 +259,7 @@ class Balancer:
                 raise OrderError(
                     f"tol: method {self.method!r} has no a-priori error bound; use energy= instead"
                 )
-            cands = [r for r in range(1, self.nmin + 1) if self.error_bound(r) <= tol]
+            cands = [r for r in range(1, min(self.nmin, n - 1) + 1) if self.error_bound(r) <= tol]
             if not cands:
                 raise OrderError(f"tol: no order below n reaches the bound {tol:g}")
             r = cands[0]
@@ -278,13 +269,15 @@ class Balancer:
                 raise OrderError("energy: must lie in (0, 1), the share of the HSV sum to keep")
             cum = np.cumsum(self.hsv) / np.sum(self.hsv)
             r = int(np.searchsorted(cum, energy) + 1)
+            if r >= n:
+                raise OrderError(f"energy: keeping {energy:g} of the HSV sum needs all {n} states")
         if r > self.nmin:
             raise OrderError(
                 f"order: {r} exceeds the numerically minimal order {self.nmin} of this system "
                 f"(Hankel singular values below rank_tol={self.rank_tol:.2g} x sigma_1 carry no "
                 f"information); choose order <= {self.nmin}"
             )
-        return min(r, n - 1)
+        return r
 
     def projection(self, order: int) -> tuple[np.ndarray, np.ndarray]:
         """Square-root balancing matrices ``(W, T)`` of the leading ``order`` states.
@@ -348,13 +341,12 @@ class Balancer:
             E = W.T @ T
             Ar, Br = np.linalg.solve(E, W.T @ A @ T), np.linalg.solve(E, W.T @ B)
             Cr, Dr = C @ T, D.copy()
-        elif elim == "truncate" and self._balanced is None:
+        elif elim == "truncate":  # eq 19: the leading block of the balanced realisation
             W, T = self.projection(r)
             Ar, Br, Cr, Dr = W.T @ A @ T, W.T @ B, C @ T, D.copy()
-        elif elim == "truncate" or r == self.nmin:
-            # the leading block of the balanced realisation is the truncated model (eq 19)
+        elif r == self.nmin:  # nothing to residualise
             Ab, Bb, Cb = self.balanced_realization()
-            Ar, Br, Cr, Dr = Ab[:r, :r], Bb[:r], Cb[:, :r], D.copy()
+            Ar, Br, Cr, Dr = Ab, Bb, Cb, D.copy()
         else:
             Ab, Bb, Cb = self.balanced_realization()
             A11, A12 = Ab[:r, :r], Ab[:r, r:]

@@ -121,6 +121,30 @@ class StateSpace:
 
         return SchurForm.of(self.A)
 
+    @cached_property
+    def equilibrated(self) -> StateSpace:
+        """Diagonally scaled copy with the same transfer function (SLICOT TB01ID, job 'A').
+
+        Cached, so every reduction of this system shares one scaled copy and its Schur form.
+        """
+        import slycot
+
+        if self.n == 0:
+            return self
+        _, A, B, C, _ = slycot.tb01id(
+            self.n,
+            self.ninputs,
+            self.noutputs,
+            0.0,
+            self.A.copy(),
+            self.B.copy(),
+            self.C.copy(),
+            job="A",
+        )
+        return StateSpace(
+            A, B, C, self.D, input_names=self.input_names, output_names=self.output_names
+        )
+
     def poles(self) -> np.ndarray:
         """Eigenvalues of ``A``."""
         return self.schur.eigenvalues.copy()
