@@ -104,3 +104,10 @@ def test_norm_errors():
         wr.hinf_norm(wr.StateSpace([[-1.0]], [[1.0]], [[1.0]]), band=(2.0, 1.0))
     with pytest.raises(wr.WingromError, match="sys"):
         wr.hinf_norm(np.eye(2))
+
+
+def test_hinf_warns_when_not_certified(benchmarks):
+    sys = benchmarks["CDplayer"]
+    with pytest.warns(RuntimeWarning, match="did not settle"):
+        low = wr.hinf_norm(sys, max_iter=1)
+    assert low <= wr.hinf_norm(sys) * (1 + 1e-12)  # what it returns is a lower bound

@@ -10,6 +10,7 @@ H-infinity norm of a transfer function matrix. Systems Control Lett. 14, 287-293
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 import numpy as np
@@ -121,6 +122,13 @@ def hinf_norm(
                     improved = True
         if not improved:
             break
+    else:
+        warnings.warn(
+            f"hinf_norm: level-set iteration did not settle in max_iter={max_iter} steps; "
+            f"returning the lower bound {gamma:.6g} (raise max_iter or rtol)",
+            RuntimeWarning,
+            stacklevel=2,
+        )
     return (gamma, wpk) if return_frequency else gamma
 
 
