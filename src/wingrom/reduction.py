@@ -61,10 +61,11 @@ from .lyapunov import (
     signed_split,
     split_rhs,
 )
+from .projection import empirical_factors, irka
 from .system import StateSpace
 
-GRAMIAN_METHODS = ("bt", "flbt", "mflmr", "mflmr-seed")
-METHODS = (*GRAMIAN_METHODS, "modal")
+GRAMIAN_METHODS = ("bt", "flbt", "mflmr", "mflmr-seed", "bpod")
+METHODS = (*GRAMIAN_METHODS, "modal", "irka")
 ELIMINATIONS = ("truncate", "spa")
 
 
@@ -132,8 +133,10 @@ class Balancer:
     ----------
     sys : StateSpace
         Asymptotically stable system.
-    method : {"bt", "flbt", "mflmr", "mflmr-seed"}
-        Gramian pair (see the module docstring for the definitions and the sources).
+    method : {"bt", "flbt", "mflmr", "mflmr-seed", "bpod"}
+        Gramian pair (see the module docstring for the definitions and the sources);
+        ``"bpod"`` balances the empirical Gramians of impulse-response snapshots
+        (balanced POD, Rowley 2005; :func:`wingrom.projection.empirical_factors`).
     band : (w1, w2) or list of (w1, w2), optional
         Frequency band(s) in rad/s for the frequency-limited methods; ``w2`` may be
         ``inf``. Required for every method but ``"bt"``.
@@ -146,6 +149,9 @@ class Balancer:
         rows and columns of ``[[A, B], [C, 0]]`` (SLICOT TB01ID, as ``EQUIL='S'`` in
         AB09AD). The transfer function and the HSVs are unchanged; second-order
         structural models (entries ``omega^2`` up to 1e10 beside ones) need it.
+    snapshot_times : array, optional
+        ``"bpod"`` only: uniform snapshot times from 0 (default
+        :func:`wingrom.projection.default_snapshot_times`).
 
     Attributes
     ----------
@@ -170,6 +176,7 @@ class Balancer:
         *,
         rank_tol: float | None = None,
         equilibrate: bool = True,
+        snapshot_times: Any = None,
     ) -> None:
         self.sys = _check_sys(sys)
         self.method = _check_method(method, GRAMIAN_METHODS)
@@ -179,16 +186,20 @@ class Balancer:
         self.rank_tol = (
             n * np.finfo(float).eps if rank_tol is None else positive_float(rank_tol, "rank_tol")
         )
-        if self.method == "bt":
+        if self.method in ("bt", "bpod"):
             if band is not None:
                 raise MethodError(
-                    "band: method 'bt' uses infinite Gramians; drop band or use 'mflmr'"
+                    f"band: method {self.method!r} uses infinite-horizon Gramians; drop band "
+                    "or use 'mflmr'"
                 )
             self.bands = None
         else:
             self.bands = parse_bands(band)
         _check_full_rank(self.sys.B, "B")
         _check_full_rank(self.sys.C, "C")
+        if snapshot_times is not None and self.method != "bpod":
+            raise MethodError("snapshot_times: only method 'bpod' uses snapshots")
+        self.snapshot_times = snapshot_times
         self._work = self.sys.equilibrated if equilibrate else self.sys
         self.schur: SchurForm = self._work.schur  # the one factorisation every solve reuses
         self.schur.require_stable("sys.A")
@@ -206,6 +217,8 @@ class Balancer:
         sf, B, C = self.schur, self._work.B, self._work.C
         if self.method == "bt":
             return GramianFactors(lyap_chol(sf, B), lyap_chol(sf, C, observability=True))
+        if self.method == "bpod":
+            return GramianFactors(*empirical_factors(self._work, self.snapshot_times))
         # Indefinite right-hand sides of the frequency-limited Lyapunov equations:
         #   A P + P A^T + (S B B^T + B B^T S^T) = 0,  A^T Q + Q A + (S^T C^T C + C^T C S) = 0
         SB, SC = band_apply(sf, self.bands, B, C.T)
@@ -478,9 +491,14 @@ def reduce(
 ) -> StateSpace:
     """One-call reduction: ``Balancer(sys, method, band).reduce(order, ...)``.
 
-    ``method="modal"`` calls :func:`modal_reduce` instead.
+    ``method="modal"`` calls :func:`modal_reduce` and ``method="irka"``
+    :func:`wingrom.projection.irka` instead.
     """
     method = _check_method(method, METHODS)
+    if method == "irka":
+        if order is None or elimination != "truncate" or band is not None:
+            raise MethodError("method: 'irka' needs order= and takes no band or elimination")
+        return irka(_check_sys(sys), order, **kwargs)
     if method == "modal":
         if order is None:
             raise OrderError("order: modal truncation needs an explicit order")

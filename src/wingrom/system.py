@@ -178,9 +178,14 @@ class StateSpace:
         Bt = Z.conj().T @ (self.B / sf.d[:, None])
         Ct = (self.C * sf.d) @ Z
         eye = np.eye(self.n)
+        left = p < m  # solve with the smaller of C and B as right-hand side
         for k, sk in enumerate(s):
-            X = sla.solve_triangular(sk * eye - T, Bt, check_finite=False)
-            out[:, :, k] = Ct @ X + self.D
+            if left:
+                X = sla.solve_triangular(sk * eye - T, Ct.T, trans="T", check_finite=False)
+                out[:, :, k] = X.T @ Bt + self.D
+            else:
+                X = sla.solve_triangular(sk * eye - T, Bt, check_finite=False)
+                out[:, :, k] = Ct @ X + self.D
         return out
 
     def dcgain(self) -> np.ndarray:

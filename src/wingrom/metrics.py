@@ -1,0 +1,185 @@
+"""Validation metrics of a reduced model against the full one (paper Section IV).
+
+Time domain, on responses to the same excitation:
+
+* :func:`r_squared` - eq 6: the squared Pearson correlation of true and reduced
+  responses (the paper's definition). It is blind to gain and offset errors (a
+  reduced model with twice the true gain scores 1), so ``kind="determination"``
+  gives the coefficient of determination ``1 - sum(e^2) / sum((y - mean y)^2)``,
+  which is not.
+* :func:`error_autocorrelation` - eqs 22-24: the normalised autocorrelation of
+  ``e = y_red - y_true`` at every lag, the 95 % bound ``1.96 / sqrt(N)`` and the share
+  of lags ``1..N-1`` inside it (a whiteness test of the residual, Ljung 1999, Sec.
+  16.6).
+* :func:`psd` - Welch power spectral density.
+
+Frequency domain: :func:`band_errors` (exact in-band and out-of-band H-infinity
+errors by :func:`wingrom.hinf_norm`, and the H2 error) and
+:func:`max_relative_error` on a frequency grid.
+
+References
+----------
+Ljung, L. (1999) System Identification: Theory for the User, 2nd ed., Prentice Hall.
+Welch, P. D. (1967) IEEE Trans. Audio Electroacoust. 15(2), 70-73.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.signal as ss
+
+from ._checks import integer, positive_float, real_matrix
+from .errors import ShapeError, UnstableSystemError, WingromError
+from .lyapunov import parse_bands
+from .norms import h2_norm, hinf_norm
+from .system import StateSpace
+
+
+def _pair(y_true: Any, y_red: Any) -> tuple[np.ndarray, np.ndarray, bool]:
+    vec = np.ndim(y_true) == 1
+    a = real_matrix(y_true, "y_true", ndim=np.ndim(y_true) if np.ndim(y_true) in (1, 2) else 2)
+    b = real_matrix(y_red, "y_red", ndim=np.ndim(y_red) if np.ndim(y_red) in (1, 2) else 2)
+    if a.shape != b.shape:
+        raise ShapeError(f"y_red: shape {b.shape} differs from y_true's {a.shape}")
+    if a.ndim == 1:
+        a, b = a[:, None], b[:, None]
+    if a.shape[0] < 3:
+        raise ShapeError("y_true: needs at least 3 samples along axis 0")
+    return a, b, vec
+
+
+def r_squared(y_true: Any, y_red: Any, *, kind: str = "pearson") -> Any:
+    """R-squared of each output column (a float for 1-D input).
+
+    ``kind="pearson"``: paper eq 6, ``rho_P^2``. ``kind="determination"``:
+    ``1 - ||y_red - y_true||^2 / ||y_true - mean||^2`` (can be negative).
+    A constant signal has no defined correlation: the result is NaN.
+    """
+    a, b, vec = _pair(y_true, y_red)
+    da = a - a.mean(axis=0)
+    if kind == "pearson":
+        db = b - b.mean(axis=0)
+        den = np.sqrt(np.sum(da**2, axis=0) * np.sum(db**2, axis=0))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            r = np.where(den > 0, np.sum(da * db, axis=0) / den, np.nan)
+        out = r**2
+    elif kind == "determination":
+        sst = np.sum(da**2, axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out = np.where(sst > 0, 1.0 - np.sum((b - a) ** 2, axis=0) / sst, np.nan)
+    else:
+        raise WingromError(f"kind: unknown {kind!r}; use 'pearson' (eq 6) or 'determination'")
+    return float(out[0]) if vec else out
+
+
+@dataclass(frozen=True)
+class Autocorrelation:
+    """Normalised error autocorrelation (eqs 22-24) of one output."""
+
+    lags: np.ndarray  #: 0..N-1
+    acf: np.ndarray  #: R_ee(tau) / R_ee(0)
+    bound: float  #: 1.96 / sqrt(N), eq 24
+    within: float  #: share of lags 1..max_lag with |acf| <= bound (0..1)
+
+
+def error_autocorrelation(
+    y_true: Any,
+    y_red: Any,
+    *,
+    max_lag: int | None = None,
+    demean: bool = False,
+) -> Autocorrelation | list[Autocorrelation]:
+    """Whiteness test of ``e = y_red - y_true`` (eqs 22-24), per output column.
+
+    ``R_ee(tau) = sum_t e(t) e(t - tau)`` (eq 23; its ``1/(N-1)`` cancels in the
+    normalisation), computed for every lag by FFT. The paper counts all lags
+    ``1..N-1`` (``max_lag=None``); at large lags fewer products enter the sum, so
+    that share exceeds 95 % for white noise. Ljung's test uses the first lags only:
+    pass e.g. ``max_lag=25``. ``demean`` removes the error's mean first (the paper
+    does not). An identically zero error is white by convention (``within = 1``).
+    """
+    a, b, vec = _pair(y_true, y_red)
+    N = a.shape[0]
+    if max_lag is None:
+        max_lag = N - 1
+    max_lag = integer(max_lag, "max_lag", low=1, high=N - 1)
+    bound = 1.96 / np.sqrt(N)
+    res = []
+    for j in range(a.shape[1]):
+        e = b[:, j] - a[:, j]
+        if demean:
+            e = e - e.mean()
+        full = ss.correlate(e, e, mode="full", method="fft")[N - 1 :]
+        r0 = full[0]
+        acf = full / r0 if r0 > 0 else np.where(np.arange(N) == 0, 1.0, 0.0)
+        within = float(np.mean(np.abs(acf[1 : max_lag + 1]) <= bound))
+        res.append(Autocorrelation(np.arange(N), acf, float(bound), within))
+    return res[0] if vec else res
+
+
+def psd(y: Any, rate: float, *, nperseg: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided Welch PSD of each column of ``y`` sampled at ``rate`` Hz.
+
+    Returns ``(f, P)`` with ``f`` in Hz and ``P`` of shape ``(len(f), channels)`` in
+    units^2/Hz (Hann window, 50 % overlap, ``nperseg = min(N, 1024)`` by default).
+    """
+    y = real_matrix(y, "y", ndim=np.ndim(y) if np.ndim(y) in (1, 2) else 2)
+    rate = positive_float(rate, "rate")
+    if y.ndim == 1:
+        y = y[:, None]
+    if nperseg is None:
+        nperseg = min(y.shape[0], 1024)
+    nperseg = integer(nperseg, "nperseg", low=8, high=y.shape[0])
+    f, P = ss.welch(y, fs=rate, nperseg=nperseg, axis=0)
+    return f, P
+
+
+def _stable(sys: StateSpace, name: str) -> None:
+    if not sys.is_stable():
+        raise UnstableSystemError(f"{name}: is unstable; its H-infinity error is infinite")
+
+
+def band_errors(full: StateSpace, rom: StateSpace, band: Any, *, rtol: float = 1e-6) -> dict:
+    """Exact error norms of ``rom`` against ``full`` in and outside ``band`` (rad/s).
+
+    Returns ``hinf_band`` and ``hinf_out`` (H-infinity norms of ``full - rom`` over
+    the band(s) and over their complement), the same relative to ``full``'s norm over
+    the same ranges (``*_rel``), and ``h2`` (the H2 norm of the error, ``inf`` when the
+    feed-throughs differ).
+    """
+    _stable(full, "full")
+    _stable(rom, "rom")
+    bands = parse_bands(band)
+    out_bands, lo = [], 0.0
+    for b0, b1 in bands:
+        if b0 > lo:
+            out_bands.append((lo, b0))
+        lo = b1
+    if np.isfinite(lo):
+        out_bands.append((lo, np.inf))
+    err = full - rom
+    res = {"hinf_band": hinf_norm(err, band=bands, rtol=rtol)}
+    res["hinf_band_rel"] = res["hinf_band"] / max(hinf_norm(full, band=bands, rtol=rtol), 1e-300)
+    if out_bands:
+        res["hinf_out"] = hinf_norm(err, band=out_bands, rtol=rtol)
+        ref = hinf_norm(full, band=out_bands, rtol=rtol)
+        res["hinf_out_rel"] = res["hinf_out"] / max(ref, 1e-300)
+    else:
+        res["hinf_out"] = res["hinf_out_rel"] = 0.0
+    res["h2"] = h2_norm(err) if np.allclose(err.D, 0.0) else np.inf
+    return res
+
+
+def max_relative_error(full: StateSpace, rom: StateSpace, w: Any) -> float:
+    """``max_w sigma_max(G(jw) - Gr(jw)) / sigma_max(G(jw))`` on the grid ``w`` (rad/s)."""
+    w = real_matrix(w, "w", ndim=1, allow_empty=False)
+    if np.any(w < 0):
+        raise WingromError("w: frequencies must be >= 0 rad/s")
+    G, Gr = full.freqresp(w), rom.freqresp(w)
+    num = np.array([np.linalg.norm(G[:, :, k] - Gr[:, :, k], 2) for k in range(w.size)])
+    den = np.array([np.linalg.norm(G[:, :, k], 2) for k in range(w.size)])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return float(np.max(np.where(den > 0, num / den, np.where(num > 0, np.inf, 0.0))))
