@@ -3,7 +3,7 @@
 The public API is re-exported here; see the README for a tour.
 """
 
-from . import errors
+from . import aero, config, errors, gust, metrics, projection, study
 from .errors import (
     BandError,
     ConfigError,
@@ -21,7 +21,10 @@ from .errors import (
 )
 from .lyapunov import SchurForm, band_integral, lyap_chol
 from .norms import h2_norm, hinf_norm
+from .projection import irka, pod_reduce
 from .reduction import Balancer, modal_reduce, reduce
+from .simulate import discretize, simulate
+from .study import run_study
 from .system import StateSpace, load
 
 __all__ = [
@@ -41,13 +44,24 @@ __all__ = [
     "StateSpace",
     "UnstableSystemError",
     "WingromError",
+    "aero",
     "band_integral",
+    "config",
+    "discretize",
     "errors",
+    "gust",
     "h2_norm",
     "hinf_norm",
+    "irka",
     "load",
     "lyap_chol",
+    "metrics",
     "modal_reduce",
+    "pod_reduce",
+    "projection",
     "reduce",
+    "run_study",
+    "simulate",
+    "study",
 ]
 __version__ = "0.1.0"

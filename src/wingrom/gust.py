@@ -46,7 +46,7 @@ W20 = {"light": 15 * KNOT, "moderate": 30 * KNOT, "severe": 45 * KNOT}
 def _time(duration: float, rate: float) -> np.ndarray:
     duration = positive_float(duration, "duration")
     rate = positive_float(rate, "rate")
-    N = int(round(duration * rate))
+    N = round(duration * rate)
     if N < 2:
         raise WingromError(f"duration: {duration} s at {rate} Hz gives fewer than 2 samples")
     return np.arange(N) / rate
@@ -170,7 +170,9 @@ def dryden(
     """
     t = _time(duration, rate)
     channels = integer(channels, "channels", low=1)
-    w = _sample_stationary(dryden_filter(V, sigma, L), t.size, 1.0 / rate, np.random.default_rng(seed))
+    w = _sample_stationary(
+        dryden_filter(V, sigma, L), t.size, 1.0 / rate, np.random.default_rng(seed)
+    )
     return t, np.repeat(w, channels, axis=1)
 
 

@@ -142,34 +142,50 @@ def _stable(sys: StateSpace, name: str) -> None:
         raise UnstableSystemError(f"{name}: is unstable; its H-infinity error is infinite")
 
 
-def band_errors(full: StateSpace, rom: StateSpace, band: Any, *, rtol: float = 1e-6) -> dict:
+def complement(band: Any) -> list[tuple[float, float]]:
+    """The frequencies ``w >= 0`` outside ``band`` (rad/s), as a list of bands."""
+    out, lo = [], 0.0
+    for b0, b1 in parse_bands(band):
+        if b0 > lo:
+            out.append((lo, b0))
+        lo = b1
+    if np.isfinite(lo):
+        out.append((lo, np.inf))
+    return out
+
+
+def band_errors(
+    full: StateSpace,
+    rom: StateSpace,
+    band: Any,
+    *,
+    rtol: float = 1e-6,
+    reference: tuple[float, float] | None = None,
+    h2: bool = True,
+) -> dict:
     """Exact error norms of ``rom`` against ``full`` in and outside ``band`` (rad/s).
 
     Returns ``hinf_band`` and ``hinf_out`` (H-infinity norms of ``full - rom`` over
     the band(s) and over their complement), the same relative to ``full``'s norm over
-    the same ranges (``*_rel``), and ``h2`` (the H2 norm of the error, ``inf`` when the
-    feed-throughs differ).
+    the same ranges (``*_rel``; pass ``reference = (in-band, out-of-band)`` norms of
+    ``full`` to reuse them across many reduced models), and ``h2``, the H2 norm of the
+    error (``inf`` when the feed-throughs differ; skipped when ``h2`` is false).
     """
     _stable(full, "full")
     _stable(rom, "rom")
-    bands = parse_bands(band)
-    out_bands, lo = [], 0.0
-    for b0, b1 in bands:
-        if b0 > lo:
-            out_bands.append((lo, b0))
-        lo = b1
-    if np.isfinite(lo):
-        out_bands.append((lo, np.inf))
+    bands, out_bands = parse_bands(band), complement(band)
+    if reference is None:
+        reference = (
+            hinf_norm(full, band=bands, rtol=rtol),
+            hinf_norm(full, band=out_bands, rtol=rtol) if out_bands else 0.0,
+        )
     err = full - rom
     res = {"hinf_band": hinf_norm(err, band=bands, rtol=rtol)}
-    res["hinf_band_rel"] = res["hinf_band"] / max(hinf_norm(full, band=bands, rtol=rtol), 1e-300)
-    if out_bands:
-        res["hinf_out"] = hinf_norm(err, band=out_bands, rtol=rtol)
-        ref = hinf_norm(full, band=out_bands, rtol=rtol)
-        res["hinf_out_rel"] = res["hinf_out"] / max(ref, 1e-300)
-    else:
-        res["hinf_out"] = res["hinf_out_rel"] = 0.0
-    res["h2"] = h2_norm(err) if np.allclose(err.D, 0.0) else np.inf
+    res["hinf_out"] = hinf_norm(err, band=out_bands, rtol=rtol) if out_bands else 0.0
+    res["hinf_band_rel"] = res["hinf_band"] / max(reference[0], 1e-300)
+    res["hinf_out_rel"] = res["hinf_out"] / max(reference[1], 1e-300) if out_bands else 0.0
+    if h2:
+        res["h2"] = h2_norm(err)
     return res
 
 

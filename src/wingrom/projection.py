@@ -185,7 +185,7 @@ def irka(
     _pair_directions(sigma, bdir, cdir)
     converged, stalled, it = False, False, 0
     rom = None
-    for it in range(1, max_iter + 1):
+    for it in range(1, max_iter + 1):  # noqa: B007 - `it` is reported after the loop
         vcols, wcols = [], []
         for i, s in enumerate(sigma):
             Ms = s * eye - Tc
@@ -209,7 +209,9 @@ def irka(
         lr, X = np.linalg.eig(rom.A)
         Y = np.linalg.inv(X).conj().T
         new = np.abs(lr.real) - 1j * lr.imag  # -lambda, reflected if a pole went unstable
-        new[np.abs(new.imag) <= 1e-12 * np.abs(new)] = new.real[np.abs(new.imag) <= 1e-12 * np.abs(new)]
+        new[np.abs(new.imag) <= 1e-12 * np.abs(new)] = new.real[
+            np.abs(new.imag) <= 1e-12 * np.abs(new)
+        ]
         new_sorted, old_sorted = np.sort_complex(new), np.sort_complex(sigma)
         change = np.max(np.abs(new_sorted - old_sorted) / np.maximum(np.abs(old_sorted), 1e-300))
         sigma = new

@@ -1,0 +1,163 @@
+"""``wingrom`` command line: study, reduce, flutter, info.
+
+Errors in the input (a bad file, a bad config key, an impossible order) print one line
+``wingrom: error: ...`` and exit with status 2; no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys as _sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from . import aero
+from . import config as cfgmod
+from .errors import WingromError
+
+
+def _load_config(args: argparse.Namespace) -> cfgmod.StudyConfig:
+    cfg = cfgmod.load(args.config) if args.config else cfgmod.StudyConfig()
+    return cfgmod.quick(cfg) if getattr(args, "quick", False) else cfg
+
+
+def cmd_study(args: argparse.Namespace) -> int:
+    from .study import build_model, run_study
+
+    if args.print_config:
+        print(cfgmod.to_toml(cfgmod.StudyConfig()), end="")
+        return 0
+    cfg = _load_config(args)
+    n = build_model(cfg, cfg.models[0]).n  # orders beyond n - 1 fail before any work
+    cfgmod.check_orders(cfg, n, source=args.config or "config")
+    res = run_study(cfg, args.out, progress=not args.quiet)
+    if not args.quiet:
+        out = Path(args.out)
+        print(f"study: {len(res.rows)} reduced models in {res.seconds:.1f} s")
+        print(f"  {out / 'study.csv'}\n  {out / 'report.html'}\n  {out / 'report.md'}")
+    return 0
+
+
+def cmd_reduce(args: argparse.Namespace) -> int:
+    from .reduction import reduce
+    from .system import load
+
+    sys = load(args.model)
+    band = None
+    if args.method not in ("bt", "bpod", "irka"):
+        lo, hi = args.band_hz
+        band = (2 * np.pi * lo, 2 * np.pi * hi)
+    t0 = time.perf_counter()
+    kwargs = {} if args.method == "irka" else {"elimination": args.elimination}
+    rom = reduce(sys, args.order, args.method, band, **kwargs)
+    dt = time.perf_counter() - t0
+    rom.save(args.out)
+    if not args.quiet:
+        print(
+            f"reduced {sys.n} -> {rom.n} states with {args.method}"
+            f"{'' if args.method == 'irka' else '/' + args.elimination} in {dt:.3f} s; "
+            f"stable={rom.is_stable()}; wrote {args.out}"
+        )
+    return 0
+
+
+def cmd_flutter(args: argparse.Namespace) -> int:
+    cfg = _load_config(args)
+    wing = aero.Wing.seed(n_sections=cfg.n_sections) if cfg.wing == "seed" else aero.Wing.goland()
+    speeds = np.linspace(args.vmin, args.vmax, args.points)
+    res = aero.flutter(wing, rho=cfg.rho, speeds=speeds, damping=cfg.models[0], zeta=args.zeta)
+    if res.speed is None:
+        print(f"flutter: none between {args.vmin:g} and {args.vmax:g} m/s")
+    else:
+        print(f"flutter: {res.speed:.2f} m/s at {res.frequency / (2 * np.pi):.2f} Hz ({res.kind})")
+    if res.divergence_speed is not None:
+        print(f"divergence: {res.divergence_speed:.2f} m/s")
+    if args.out:
+        Path(args.out).mkdir(parents=True, exist_ok=True)
+        res.plot(fmax=2 * np.pi * 200).savefig(Path(args.out) / "vg.png", dpi=110)
+        if not args.quiet:
+            print(f"wrote {Path(args.out) / 'vg.png'}")
+    return 0
+
+
+def cmd_info(args: argparse.Namespace) -> int:
+    from .reduction import Balancer
+    from .system import load
+
+    sys = load(args.model)
+    print(f"{args.model}: {sys.n} states, {sys.ninputs} inputs, {sys.noutputs} outputs")
+    p = sys.poles()
+    print(f"stable: {sys.is_stable()} (max Re λ = {p.real.max():.4g})")
+    f = np.abs(p) / (2 * np.pi)
+    print(f"pole magnitudes: {f.min():.4g} Hz ... {f.max():.4g} Hz")
+    if sys.is_stable():
+        bal = Balancer(sys, "bt")
+        k = min(args.hsv, bal.hsv.size)
+        print(f"numerically minimal order: {bal.nmin}")
+        print(f"Hankel singular values (first {k}):")
+        print("  " + " ".join(f"{s:.4e}" for s in bal.hsv[:k]))
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="wingrom",
+        description="Aeroelastic wing models, frequency-limited reduction and its validation.",
+    )
+    sub = p.add_subparsers(dest="command", required=True)
+
+    s = sub.add_parser("study", help="run the paper's comparison study and write the report")
+    s.add_argument("--config", help="TOML file (see --print-config)")
+    s.add_argument("--out", default="out", help="output directory (default out/)")
+    s.add_argument("--quick", action="store_true", help="fewer methods and orders, 30 s record")
+    s.add_argument("--print-config", action="store_true", help="print the default config")
+    s.add_argument("--quiet", action="store_true", help="no progress bars or summary")
+    s.set_defaults(func=cmd_study)
+
+    r = sub.add_parser("reduce", help="reduce a model file (.npz / .mat)")
+    r.add_argument("model")
+    r.add_argument("--order", type=int, required=True)
+    r.add_argument(
+        "--method",
+        default="mflmr",
+        choices=["bt", "flbt", "mflmr", "mflmr-seed", "bpod", "modal", "irka"],
+    )
+    r.add_argument("--band-hz", type=float, nargs=2, default=(0.0, 150.0), metavar=("LO", "HI"))
+    r.add_argument("--elimination", default="spa", choices=["truncate", "spa"])
+    r.add_argument("--out", required=True, help="output .npz or .mat")
+    r.add_argument("--quiet", action="store_true")
+    r.set_defaults(func=cmd_reduce)
+
+    f = sub.add_parser("flutter", help="flutter and divergence speed of the configured wing")
+    f.add_argument("--config")
+    f.add_argument("--vmin", type=float, default=2.0)
+    f.add_argument("--vmax", type=float, default=150.0)
+    f.add_argument("--points", type=int, default=300)
+    f.add_argument("--zeta", type=float, default=0.0, help="structural damping (default 0)")
+    f.add_argument("--out", help="directory for the V-g figure")
+    f.add_argument("--quiet", action="store_true")
+    f.set_defaults(func=cmd_flutter)
+
+    i = sub.add_parser("info", help="sizes, stability and Hankel singular values of a model")
+    i.add_argument("model")
+    i.add_argument("--hsv", type=int, default=10, help="how many HSVs to print")
+    i.set_defaults(func=cmd_info)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except WingromError as exc:
+        print(f"wingrom: error: {exc}", file=_sys.stderr)
+        return 2
+    except KeyboardInterrupt:  # pragma: no cover
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    _sys.exit(main())
