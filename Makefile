@@ -21,6 +21,7 @@ browser:
 	  else echo "make: install Debian's chromium (apt-get install chromium) for the report test" >&2; exit 1; fi; }
 
 demo: $(STAMP)
+	$(BIN)/wingrom estimate --out out/
 	$(BIN)/wingrom study --out out/
 
 test: $(STAMP) browser
@@ -33,6 +34,7 @@ lint: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_reduce.py
 	$(BIN)/python benchmarks/bench_wing.py
+	$(BIN)/python benchmarks/bench_estimation.py
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info

@@ -1,4 +1,4 @@
-"""``wingrom`` command line: study, reduce, flutter, info.
+"""``wingrom`` command line: study, estimate, reduce, flutter, info.
 
 Errors in the input (a bad file, a bad config key, an impossible order) print one line
 ``wingrom: error: ...`` and exit with status 2; no traceback.
@@ -38,6 +38,26 @@ def cmd_study(args: argparse.Namespace) -> int:
         out = Path(args.out)
         print(f"study: {len(res.rows)} reduced models in {res.seconds:.1f} s")
         print(f"  {out / 'study.csv'}\n  {out / 'report.html'}\n  {out / 'report.md'}")
+    return 0
+
+
+def cmd_estimate(args: argparse.Namespace) -> int:
+    from .monitor import run_estimation, summary_lines
+
+    cfg = _load_config(args)
+    res = run_estimation(cfg, args.out, progress=not args.quiet)
+    lines = summary_lines(res.numbers)
+    Path(args.out, "estimation.md").write_text(
+        "# Reduced-order estimation and flutter monitoring\n\n"
+        + "\n".join(f"- {x}" for x in lines)
+        + "\n\n"
+        + "\n".join(f"![{cap}]({p.name})" for cap, p in res.figures)
+        + "\n",
+        encoding="utf-8",
+    )
+    if not args.quiet:
+        print("\n".join(lines))
+        print(f"  {Path(args.out) / 'estimation.json'}\n  {Path(args.out) / 'estimation.md'}")
     return 0
 
 
@@ -116,6 +136,12 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--print-config", action="store_true", help="print the default config")
     s.add_argument("--quiet", action="store_true", help="no progress bars or summary")
     s.set_defaults(func=cmd_study)
+
+    e = sub.add_parser("estimate", help="camera tracking, reduced Kalman filter, flutter margin")
+    e.add_argument("--config", help="TOML file (see wingrom study --print-config)")
+    e.add_argument("--out", default="out", help="output directory (default out/)")
+    e.add_argument("--quiet", action="store_true")
+    e.set_defaults(func=cmd_estimate)
 
     r = sub.add_parser("reduce", help="reduce a model file (.npz / .mat)")
     r.add_argument("model")

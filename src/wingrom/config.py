@@ -89,6 +89,27 @@ class StudyConfig:
         default=25, metadata=_meta("report", "lags of the Ljung-style acf column (acf_within_l)")
     )
     jobs: int = field(default=2, metadata=_meta("report", "worker processes (one per model)"))
+    # [estimation]
+    camera_rate_hz: float = field(
+        default=500.0, metadata=_meta("estimation", "camera frame rate, Hz")
+    )
+    est_duration: float = field(default=30.0, metadata=_meta("estimation", "record length, s"))
+    noise_px: float = field(default=0.1, metadata=_meta("estimation", "pixel noise std, px"))
+    dropout: float = field(
+        default=0.0, metadata=_meta("estimation", "per-marker dropout probability")
+    )
+    est_order: int = field(default=14, metadata=_meta("estimation", "reduced filter order"))
+    est_band_hz: tuple[float, float] = field(
+        default=(0.0, 250.0),
+        metadata=_meta("estimation", "reduction band of the filter model (camera Nyquist), Hz"),
+    )
+    speeds: tuple[float, ...] = field(
+        default=(45.0, 50.0, 55.0, 60.0, 63.0, 66.0),
+        metadata=_meta("estimation", "airspeeds of the flutter-approach runs, m/s"),
+    )
+    forgetting: float = field(
+        default=0.999, metadata=_meta("estimation", "RLS forgetting factor (memory 1/(1-f))")
+    )
 
     def band_rad(self) -> tuple[float, float]:
         return (2 * math.pi * self.band_hz[0], 2 * math.pi * self.band_hz[1])
@@ -183,6 +204,26 @@ def validate(cfg: StudyConfig, source: str = "config") -> StudyConfig:
         for r in cfg.orders:
             if r < 1:
                 raise bad("orders", f"orders must be >= 1, got {r}")
+    if cfg.camera_rate_hz <= 0 or cfg.est_duration <= 0:
+        raise bad("camera_rate_hz", "camera_rate_hz and est_duration must be > 0")
+    if cfg.noise_px <= 0:
+        raise bad("noise_px", f"must be > 0 (a filter needs measurement noise), got {cfg.noise_px}")
+    if not 0 <= cfg.dropout < 1:
+        raise bad("dropout", f"must lie in [0, 1), got {cfg.dropout}")
+    if cfg.est_order < 1:
+        raise bad("est_order", "must be >= 1")
+    elo, ehi = cfg.est_band_hz
+    if not 0 <= elo < ehi:
+        raise bad("est_band_hz", f"need 0 <= low < high, got {list(cfg.est_band_hz)}")
+    if ehi > cfg.camera_rate_hz / 2 + 1e-9:
+        raise bad(
+            "est_band_hz",
+            f"{ehi} Hz is above the camera's Nyquist frequency {cfg.camera_rate_hz / 2} Hz",
+        )
+    if any(v <= 0 for v in cfg.speeds) or len(cfg.speeds) < 3:
+        raise bad("speeds", "need at least 3 airspeeds > 0 for the flutter-margin fit")
+    if not 0 < cfg.forgetting <= 1:
+        raise bad("forgetting", f"must lie in (0, 1], got {cfg.forgetting}")
     if cfg.acf_max_lag < 1:
         raise bad("acf_max_lag", "must be >= 1")
     if cfg.jobs < 1:

@@ -551,6 +551,21 @@ def write_report(result: StudyResult) -> dict[str, Path]:
     figs.append(("Pole maps (Fig. 8)", fig_poles(result, out)))
     figs.append(("Sparsity of A (Fig. 7)", fig_sparsity(result, out)))
 
+    est_json = out / "estimation.json"
+    est_lines: list[str] = []
+    est_figs: list[tuple[str, Path]] = []
+    if est_json.is_file():  # written by `wingrom estimate --out` into the same directory
+        import json
+
+        from .monitor import summary_lines
+
+        est_lines = summary_lines(json.loads(est_json.read_text()))
+        caps = {
+            "est_tip": "True vs estimated tip heave (full and reduced filters)",
+            "est_dropout": "Reduced filter through marker dropouts and an occlusion",
+            "est_flutter": "Identified damping and flutter margin approaching flutter",
+        }
+        est_figs = [(c, out / f"{k}.png") for k, c in caps.items() if (out / f"{k}.png").is_file()]
     summary, paper = summary_table(result), paper_table(result)
     stab = _stability_statement(result)
     orders = "1..n-1" if cfg.orders == "all" else f"{min(cfg.orders)}..{max(cfg.orders)}"
@@ -591,6 +606,15 @@ def write_report(result: StudyResult) -> dict[str, Path]:
         *[f"![{cap}]({p.name})" for cap, p in figs],
         "",
     ]
+    if est_lines:
+        md += [
+            "## Reduced-order estimation (`wingrom estimate`)",
+            "",
+            *[f"- {x}" for x in est_lines],
+            "",
+            *[f"![{cap}]({p.name})" for cap, p in est_figs],
+            "",
+        ]
     (out / "report.md").write_text("\n".join(md), encoding="utf-8")
 
     parts = [
@@ -615,6 +639,17 @@ def write_report(result: StudyResult) -> dict[str, Path]:
             f"src='data:image/png;base64,{data}'><figcaption>{html.escape(cap)}"
             f"</figcaption></figure>"
         )
+    if est_lines:
+        parts.append("<h2>Reduced-order estimation (wingrom estimate)</h2><ul>")
+        parts += [f"<li>{html.escape(x)}</li>" for x in est_lines]
+        parts.append("</ul>")
+        for k, (cap, p) in enumerate(est_figs):
+            data = base64.b64encode(p.read_bytes()).decode("ascii")
+            parts.append(
+                f"<figure><img id='est{k}' alt='{html.escape(cap)}' "
+                f"src='data:image/png;base64,{data}'><figcaption>{html.escape(cap)}"
+                f"</figcaption></figure>"
+            )
     parts.append("<p class='small'>Render check: <span id='render-status'>pending</span></p>")
     parts.append(_CHECK + "</body></html>")
     (out / "report.html").write_text("\n".join(parts), encoding="utf-8")

@@ -1,0 +1,380 @@
+"""The paper's motivation, run end to end: camera -> reduced Kalman filter -> online modes.
+
+:func:`run_estimation` (``wingrom estimate``) simulates the full 182-state wing under
+Gaussian force excitation, films its leading- and trailing-edge markers with a
+500 fps camera (:mod:`wingrom.tracking`), and estimates the states with
+
+* the full-order and the reduced-order steady-state Kalman filters (the reduced model
+  is MFLMR of the *camera model* - outputs are pixels - in the band the camera resolves),
+* the reduced time-varying filter with 50 % random marker dropout and with a 0.2 s
+  total occlusion,
+
+and reports the tip-heave RMS errors. Then, at each airspeed approaching flutter, the
+two-step method (filter, then RLS with forgetting on the filtered states) identifies the
+modes; the damping of the critical (torsion-branch) mode and the Zimmerman-Weissenburger
+flutter margin of the coalescing pair are tracked, and the margin's quadratic fit in
+dynamic pressure predicts the flutter speed, set beside the eigenvalue answer.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import aero, estimate, gust, tracking
+from .config import StudyConfig
+from .errors import WingromError
+from .reduction import Balancer
+from .simulate import simulate
+from .system import StateSpace
+
+
+@dataclass
+class Setup:
+    """The camera model of the wing at one airspeed, with what the filters need."""
+
+    cam_sys: StateSpace  #: outputs: pixels u_1, v_1, ..., then tip_heave
+    z0: np.ndarray
+    base: np.ndarray
+    marker_outputs: list[str]
+    camera: tracking.Camera
+    sigma_u: np.ndarray
+    truth: StateSpace  #: marker displacements + tip heave
+
+
+def setup(cfg: StudyConfig, V: float, damping: str = "modal") -> Setup:
+    wing = aero.Wing.seed(n_sections=cfg.n_sections) if cfg.wing == "seed" else aero.Wing.goland()
+    names, base = tracking.wing_markers(wing)
+    truth = wing.state_space(
+        V, cfg.rho, damping=damping, zeta=cfg.zeta, inputs="forces", outputs=[*names, "tip_heave"]
+    )
+    cam = tracking.default_camera(wing, cfg.camera_rate_hz)
+    cam_sys, z0 = tracking.camera_model(truth, cam, base, names, keep=("tip_heave",))
+    sig = gust.wing_force_sigmas(wing.n_nodes, cfg.force_sigma, cfg.moment_sigma)
+    return Setup(cam_sys, z0, base, names, cam, sig, truth)
+
+
+def filter_model(s: Setup, sys: StateSpace, cfg: StudyConfig) -> estimate.DiscreteModel:
+    """Filter model of ``sys`` (a camera model, full or reduced) at the frame rate."""
+    npx = s.z0.size
+    return estimate.discrete_model(
+        sys,
+        1.0 / cfg.camera_rate_hz,
+        sys.C[:npx],
+        np.full(npx, cfg.noise_px**2),
+        input_cov=s.sigma_u**2,
+        G=sys.D[:npx],
+        z0=s.z0,
+    )
+
+
+def record(s: Setup, cfg: StudyConfig, seed: int, **measure_kw: Any) -> dict[str, np.ndarray]:
+    """Truth and camera frames of one run."""
+    rate = cfg.camera_rate_hz
+    _, u = gust.gaussian(s.truth.ninputs, cfg.est_duration, rate, s.sigma_u, seed=seed)
+    y = simulate(s.truth, u, 1.0 / rate)
+    nm = s.base.shape[0]
+    z = tracking.measure(
+        s.camera,
+        s.base,
+        y[:, : 3 * nm].reshape(-1, nm, 3),
+        noise_px=cfg.noise_px,
+        seed=seed + 1,
+        **measure_kw,
+    )
+    return {"u": u, "tip": y[:, -1], "z": z}
+
+
+def rms(e: np.ndarray, skip: int) -> float:
+    return float(np.sqrt(np.mean(e[skip:] ** 2)))
+
+
+@dataclass
+class EstimationResult:
+    numbers: dict[str, Any] = field(default_factory=dict)
+    series: dict[str, np.ndarray] = field(default_factory=dict)
+    figures: list[tuple[str, Path]] = field(default_factory=list)
+
+
+def _tracked_pair(ref: aero.FlutterResult) -> tuple[int, int]:
+    """Tracked-mode indices of the critical mode and its coalescing partner.
+
+    The critical mode is the one least damped at the end of the sweep; its partner is
+    the aerodynamically coupled mode (damping varying along the sweep) nearest to it
+    in frequency there, as in bending-torsion flutter.
+    """
+    crit = int(np.nanargmin(ref.damping[-1]))
+    coupled = np.nanmax(ref.damping, axis=0) - np.nanmin(ref.damping, axis=0) > 0.01
+    gap = np.abs(ref.freq[-1] - ref.freq[-1, crit])
+    gap[~coupled] = np.inf
+    gap[crit] = np.inf
+    return crit, int(np.nanargmin(gap))
+
+
+def _nominal(ref: aero.FlutterResult, mode: int, V: float) -> complex:
+    z = float(np.interp(V, ref.speeds, ref.damping[:, mode]))
+    w = float(np.interp(V, ref.speeds, ref.freq[:, mode]))
+    mag = w / np.sqrt(max(1.0 - z * z, 1e-12))
+    return complex(-z * mag, w)
+
+
+def run_estimation(
+    cfg: StudyConfig, out: str | Path = "out", *, progress: bool = True
+) -> EstimationResult:
+    """Run the estimation and flutter-approach scenario; write figures and estimation.json."""
+    from tqdm import tqdm
+
+    outdir = Path(out)
+    outdir.mkdir(parents=True, exist_ok=True)
+    res = EstimationResult()
+    rate = cfg.camera_rate_hz
+    skip = int(rate)  # the first second is the filters' transient
+    band = (2 * np.pi * cfg.est_band_hz[0], 2 * np.pi * cfg.est_band_hz[1])
+
+    # ---- 1. full vs reduced filter at the study's airspeed
+    s = setup(cfg, cfg.airspeed)
+    t0 = time.perf_counter()
+    rom = Balancer(s.cam_sys, "mflmr", band).reduce(cfg.est_order)
+    t_red = time.perf_counter() - t0
+    data = record(s, cfg, cfg.seed)
+    full_m, rom_m = filter_model(s, s.cam_sys, cfg), filter_model(s, rom, cfg)
+    tip_full = estimate.SteadyStateFilter(full_m).run(data["z"]) @ s.cam_sys.C[-1]
+    tip_rom = estimate.SteadyStateFilter(rom_m).run(data["z"]) @ rom.C[-1]
+    tv = estimate.kalman_filter(rom_m, data["z"])
+    drop = record(s, cfg, cfg.seed, dropout=0.5)
+    tv_drop = estimate.kalman_filter(rom_m, drop["z"])
+    occ_start = cfg.est_duration / 2
+    occ = record(s, cfg, cfg.seed, occlusions=[(occ_start, 0.2)])
+    tv_occ = estimate.kalman_filter(rom_m, occ["z"])
+    e = {
+        "full_ss": tip_full - data["tip"],
+        "reduced_ss": tip_rom - data["tip"],
+        "reduced_kf": tv.x @ rom.C[-1] - data["tip"],
+        "reduced_kf_dropout50": tv_drop.x @ rom.C[-1] - drop["tip"],
+        "reduced_kf_occlusion": tv_occ.x @ rom.C[-1] - occ["tip"],
+    }
+    res.numbers["tip_rms_mm"] = 1e3 * float(np.std(data["tip"]))
+    res.numbers["rms_error_mm"] = {k: 1e3 * rms(v, skip) for k, v in e.items()}
+    res.numbers["ratio_reduced_to_full"] = rms(e["reduced_ss"], skip) / rms(e["full_ss"], skip)
+    occ_idx = slice(int(occ_start * rate), int((occ_start + 0.2) * rate))
+    after = slice(occ_idx.stop + int(0.2 * rate), occ_idx.stop + int(1.2 * rate))
+    res.numbers["occlusion_max_error_mm"] = 1e3 * float(
+        np.max(np.abs(e["reduced_kf_occlusion"][occ_idx]))
+    )
+    res.numbers["occlusion_recovered_rms_mm"] = 1e3 * rms(e["reduced_kf_occlusion"][after], 0)
+    res.numbers["order"] = rom.n
+    res.numbers["reduce_seconds"] = t_red
+    lo, hi = estimate.nis_band(s.z0.size)
+    res.numbers["nis_within_95"] = float(np.mean((tv.nis[skip:] >= lo) & (tv.nis[skip:] <= hi)))
+    res.series.update(
+        t=np.arange(data["tip"].size) / rate,
+        tip=data["tip"],
+        tip_full=tip_full,
+        tip_rom=tip_rom,
+        tip_drop=tv_drop.x @ rom.C[-1],
+        tip_drop_true=drop["tip"],
+        tip_occ=tv_occ.x @ rom.C[-1],
+        tip_occ_true=occ["tip"],
+    )
+
+    # ---- 2. flutter approach: identified damping and flutter margin
+    ref = aero.flutter(
+        aero.Wing.seed(n_sections=cfg.n_sections) if cfg.wing == "seed" else aero.Wing.goland(),
+        rho=cfg.rho,
+        speeds=np.linspace(2.0, 1.6 * max(cfg.speeds), 300),
+        zeta=cfg.zeta,
+    )
+    crit_mode, partner_mode = _tracked_pair(ref)
+    res.numbers["flutter_reference"] = {
+        "speed": ref.speed,
+        "frequency_hz": None if ref.frequency is None else ref.frequency / (2 * np.pi),
+    }
+    res.numbers["runs"] = []
+    margins = []
+    for k, V in enumerate(tqdm(cfg.speeds, desc="airspeeds", disable=not progress)):
+        sv = setup(cfg, V)
+        romv = Balancer(sv.cam_sys, "mflmr", band).reduce(cfg.est_order)
+        d = record(sv, cfg, cfg.seed + 10 * (k + 1))
+        xf = estimate.kalman_filter(filter_model(sv, romv, cfg), d["z"]).x[skip:]
+        rl, _ = estimate.identify(xf, 1.0 / rate, forgetting=1.0, every=xf.shape[0] - 1)
+        md = estimate.modal_parameters(rl.theta, 1.0 / rate, P=rl.P, sigma2=rl.sigma2)
+        lc, lp = _nominal(ref, crit_mode, V), _nominal(ref, partner_mode, V)
+        ic = int(np.argmin(np.abs(md.eigenvalues - lc)))
+        others = np.abs(md.eigenvalues - lp)
+        others[ic] = np.inf
+        ip = int(np.argmin(others))
+        F = estimate.flutter_margin(md.eigenvalues[ic], md.eigenvalues[ip])
+        margins.append(F)
+        res.numbers["runs"].append(
+            {
+                "V": V,
+                "critical_frequency_hz": float(md.frequency[ic]),
+                "critical_damping": float(md.damping[ic]),
+                "critical_damping_std": float(md.damping_std[ic]),
+                "nominal_critical_frequency_hz": abs(lc.imag) / (2 * np.pi),
+                "nominal_critical_damping": -lc.real / abs(lc),
+                "partner_frequency_hz": float(md.frequency[ip]),
+                "partner_damping": float(md.damping[ip]),
+                "nominal_partner_damping": -lp.real / abs(lp),
+                "flutter_margin": F,
+                "nominal_flutter_margin": estimate.flutter_margin(lc, lp),
+            }
+        )
+    for key, vals in (
+        ("flutter_margin_prediction", margins),
+        ("nominal_margin_prediction", [r["nominal_flutter_margin"] for r in res.numbers["runs"]]),
+    ):
+        try:
+            res.numbers[key] = estimate.flutter_speed_from_margin(cfg.speeds, vals, cfg.rho)
+        except WingromError as exc:  # reported, not hidden
+            res.numbers[key] = None
+            res.numbers[key + "_note"] = str(exc)
+    res.series["V_ref"] = ref.speeds
+    res.series["zeta_ref"] = ref.damping[:, crit_mode]
+    res.figures = _figures(res, outdir, cfg)
+    (outdir / "estimation.json").write_text(json.dumps(res.numbers, indent=2, default=float))
+    return res
+
+
+def _figures(res: EstimationResult, out: Path, cfg: StudyConfig) -> list[tuple[str, Path]]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figs = []
+    S = res.series
+    t = S["t"]
+    win = (t >= 5.0) & (t < 7.0)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9.0, 5.5), sharex=True)
+    a1.plot(t[win], 1e3 * S["tip"][win], "k", lw=1.4, label="true (182 states)")
+    a1.plot(t[win], 1e3 * S["tip_full"][win], lw=0.9, label="full-order filter")
+    a1.plot(
+        t[win],
+        1e3 * S["tip_rom"][win],
+        lw=0.9,
+        ls="--",
+        label=f"reduced filter (r={res.numbers['order']})",
+    )
+    a1.set_ylabel("tip heave (mm)")
+    a1.legend(fontsize=7)
+    a2.plot(t[win], 1e3 * (S["tip_full"] - S["tip"])[win], lw=0.8, label="full-order error")
+    a2.plot(t[win], 1e3 * (S["tip_rom"] - S["tip"])[win], lw=0.8, label="reduced error")
+    a2.set_ylabel("error (mm)")
+    a2.set_xlabel("t (s)")
+    a2.legend(fontsize=7)
+    fig.suptitle(f"Tip heave from {cfg.camera_rate_hz:g} fps marker tracking", fontsize=10)
+    fig.tight_layout()
+    figs.append(("True vs estimated tip heave", _save(fig, out, "est_tip")))
+
+    fig, axes = plt.subplots(2, 1, figsize=(9.0, 5.5), sharex=True)
+    o0 = cfg.est_duration / 2
+    win = (t >= o0 - 0.5) & (t < o0 + 1.0)
+    for ax, key, title in (
+        (axes[0], "drop", "50 % random marker dropout"),
+        (axes[1], "occ", "0.2 s total occlusion"),
+    ):
+        ax.plot(t[win], 1e3 * S[f"tip_{key}_true"][win], "k", lw=1.2, label="true")
+        ax.plot(t[win], 1e3 * S[f"tip_{key}"][win], lw=0.9, label="reduced time-varying filter")
+        ax.set_title(title, fontsize=9)
+        ax.set_ylabel("tip heave (mm)")
+    axes[1].axvspan(o0, o0 + 0.2, color="0.85", label="occluded")
+    axes[1].legend(fontsize=7)
+    axes[1].set_xlabel("t (s)")
+    fig.tight_layout()
+    figs.append(("Estimation through dropouts and an occlusion", _save(fig, out, "est_dropout")))
+
+    runs = res.numbers["runs"]
+    V = np.array([r["V"] for r in runs])
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.0, 4.0))
+    a1.plot(S["V_ref"], S["zeta_ref"], "k", lw=1.0, label="model eigenvalues")
+    a1.errorbar(
+        V,
+        [r["critical_damping"] for r in runs],
+        yerr=[2 * r["critical_damping_std"] for r in runs],
+        fmt="o",
+        ms=4,
+        capsize=3,
+        label="identified (±2σ)",
+    )
+    a1.axhline(0, color="0.5", lw=0.6)
+    vf = res.numbers["flutter_reference"]["speed"]
+    if vf:
+        a1.axvline(vf, color="r", ls="--", lw=0.8, label=f"flutter {vf:.1f} m/s")
+    a1.set_xlim(0.8 * V.min(), 1.15 * (vf or V.max()))
+    a1.set_xlabel("airspeed (m/s)")
+    a1.set_ylabel("damping ratio of the critical mode")
+    a1.legend(fontsize=7)
+    q = 0.5 * cfg.rho * V**2
+    F = np.array([r["flutter_margin"] for r in runs])
+    Fn = np.array([r["nominal_flutter_margin"] for r in runs])
+    a2.plot(q, F, "o", label="identified")
+    a2.plot(q, Fn, "x", label="model")
+    qq = np.linspace(q.min(), 0.5 * cfg.rho * (1.15 * (vf or V.max())) ** 2, 100)
+    a2.plot(qq, np.polyval(np.polyfit(q, F, 2), qq), lw=0.8)
+    a2.axhline(0, color="0.5", lw=0.6)
+    pred = res.numbers.get("flutter_margin_prediction")
+    a2.set_title(
+        "Zimmerman-Weissenburger margin"
+        + (f": predicted {pred:.1f} m/s" if pred else ": no zero crossing"),
+        fontsize=9,
+    )
+    a2.set_xlabel("dynamic pressure (Pa)")
+    a2.set_ylabel("F (rad⁴/s⁴)")
+    a2.legend(fontsize=7)
+    fig.tight_layout()
+    figs.append(
+        ("Identified damping and flutter margin vs airspeed", _save(fig, out, "est_flutter"))
+    )
+    return figs
+
+
+def _save(fig: Any, out: Path, name: str) -> Path:
+    import matplotlib.pyplot as plt
+
+    png = out / f"{name}.png"
+    fig.savefig(png, dpi=100)
+    fig.savefig(out / f"{name}.svg")
+    plt.close(fig)
+    return png
+
+
+def summary_lines(numbers: dict[str, Any]) -> list[str]:
+    """The scenario's results as sentences (for the CLI, the Markdown and the HTML)."""
+    e = numbers["rms_error_mm"]
+    ref = numbers["flutter_reference"]
+    out = [
+        f"Tip heave RMS {numbers['tip_rms_mm']:.3f} mm; estimation RMS error: full-order "
+        f"steady-state filter {e['full_ss']:.4f} mm, reduced ({numbers['order']} states) "
+        f"{e['reduced_ss']:.4f} mm (ratio {numbers['ratio_reduced_to_full']:.3f}).",
+        f"Reduced time-varying filter: {e['reduced_kf']:.4f} mm; with 50 % random marker "
+        f"dropout {e['reduced_kf_dropout50']:.4f} mm; through a 0.2 s total occlusion the "
+        f"error peaks at {numbers['occlusion_max_error_mm']:.3f} mm and is back to "
+        f"{numbers['occlusion_recovered_rms_mm']:.4f} mm RMS 0.2-1.2 s after it.",
+        f"NIS inside its 95 % chi-square band on {100 * numbers['nis_within_95']:.1f} % of "
+        "frames (reduced model, full-order truth).",
+    ]
+    pred = numbers.get("flutter_margin_prediction")
+    out.append(
+        "Flutter: eigenvalue analysis "
+        + (f"{ref['speed']:.2f} m/s at {ref['frequency_hz']:.2f} Hz" if ref["speed"] else "none")
+        + "; Zimmerman-Weissenburger prediction from the identified modes "
+        + (f"{pred:.2f} m/s" if pred else "not available")
+        + (
+            f" (from the model's own modes {numbers['nominal_margin_prediction']:.2f} m/s)."
+            if numbers.get("nominal_margin_prediction")
+            else "."
+        )
+    )
+    for r in numbers["runs"]:
+        out.append(
+            f"V = {r['V']:g} m/s: critical mode {r['critical_frequency_hz']:.2f} Hz, damping "
+            f"{r['critical_damping']:.4f} ± {r['critical_damping_std']:.4f} (model "
+            f"{r['nominal_critical_damping']:.4f})."
+        )
+    return out
