@@ -23,32 +23,38 @@ READING = """\
 at every order of the sweep is asymptotically stable on both wings, as the theory promises
 (the test suite checks every order up to the numerically minimal one). `flbt` (Gawronski-Juang,
 indefinite Gramians) gives unstable SPA models at a few orders; snapshot POD and balanced POD
-give mostly unstable models on this stiff, non-normal system (their Galerkin projections have
-no stability guarantee), and IRKA is stable where it converges.
+give mostly unstable models on this stiff, non-normal system (their projections have no
+stability guarantee); every IRKA model that converged is stable, the unstable ones are all
+among the runs whose shifts did not converge in 100 iterations, and at odd orders above 43
+IRKA could not build a real basis (a shift set that is not closed under conjugation).
 
-**Where the paper reproduces.** The qualitative story holds: the frequency-limited methods
-reach R² ≥ 0.995 at lower orders than Moore's balanced truncation, and at 10 states on Model 1
-the SPA error is much whiter than the truncation error (acf_within about 97 % against 82 %).
-The SPA percentages themselves land within about 3 points of the paper's 98.28 / 98.55 / 96.86 %.
+**Where the paper reproduces.** The frequency-limited methods reach R² ≥ 0.995 at lower
+orders than Moore's balanced truncation when truncating (MFLMR 4 against BT 7 on Model 1,
+4 against 6 on Model 2; with SPA 9 against 9 and 5 against 7). On Model 2 the paper's R²
+claims hold (ours: 5 with SPA, 4 with truncation, against the paper's 11 and 10). At 10
+states on Model 1 the SPA error is much whiter than the truncation error (acf_within 97.0 %
+against 82.2 %), and the SPA percentages land within 3 points of the paper's 98.28 / 98.55 /
+96.86 %.
 
 **Where it does not, and why.**
-1. *The truncation percentages (58 %, 81.5 %) are far lower in the paper than ours.* Our wing is
-   not the paper's Proteus model, but there is also a reason in the metric: the paper counts all
-   lags 1..N-1, where the biased autocorrelation estimate shrinks towards zero, so the share is
-   high unless the error is strongly coloured. A share near 58 % over all lags needs an error
-   dominated by a slow oscillation, which our truncated models do not leave.
-2. *"R² > 0.9995 down to 4 states" does not hold on our wing:* MFLMR needs about 9-11 states for
-   0.9995 and 4-9 for 0.995. The paper's model has its first modes better separated from the
-   rest than our strip-theory wing, whose first bending, first torsion and the aerodynamic lag
-   states all sit below 30 Hz.
+1. *The truncation percentages (58 %, 81.5 %) are far lower in the paper than ours* (96.2 %,
+   82.2 %, 96.7 %), and on Model 2 SPA is not whiter than truncation at 100 Hz (-0.8 and -0.7
+   points). Our wing is not the paper's Proteus model, and the metric is weak: it counts all
+   lags 1..N-1, where the biased autocorrelation estimate shrinks towards zero, so the share
+   is high unless the error is dominated by a slow oscillation.
+2. *"R² > 0.9995 down to 4 states" does not hold on Model 1:* MFLMR needs 9 (truncation) and
+   11 (SPA) states for 0.9995, and 4 / 9 for 0.995. Our strip-theory wing has first bending,
+   first torsion and the aerodynamic lag states all below 30 Hz, so two or four states cannot
+   carry the tip heave.
 3. *SPA's white floor.* Singular perturbation changes D. Under white force inputs the SPA model
    passes D·u directly to the output, which adds a white component to the error: acf_within
-   rises although the fit is not better (R² at low orders is lower with SPA than with
+   rises although the fit is not better (R² at the lowest orders is lower with SPA than with
    truncation). This is a property of the paper's test, not of the reduced model's fidelity.
-4. *100 Hz sampling.* At the paper's rate only 0-50 Hz of the 0-150 Hz band is visible; the
-   columns at 500 Hz repeat every metric on a record that resolves the band. There the
-   SPA-over-truncation advantage at 20 states mostly disappears, and more states are needed
-   for the same R².
+4. *100 Hz sampling.* At the paper's rate only 0-50 Hz of the 0-150 Hz band is visible. At
+   500 Hz, where the record resolves the band, more states are needed for the same R² (MFLMR
+   truncation 5 against 4 on Model 1, 7 against 4 on Model 2) and Model 1's acf shares at 20
+   states drop by about 8 points: a 20-state model still errs in the 50-150 Hz part of the band
+   that 100 Hz sampling cannot see. On Model 2 the SPA advantage appears only at 500 Hz.
 """
 
 
