@@ -3,7 +3,7 @@
 The public API is re-exported here; see the README for a tour.
 """
 
-from . import aero, config, errors, gust, metrics, projection, study
+from . import aero, config, errors, estimate, gust, metrics, monitor, projection, study, tracking
 from .errors import (
     BandError,
     ConfigError,
@@ -49,6 +49,7 @@ __all__ = [
     "config",
     "discretize",
     "errors",
+    "estimate",
     "gust",
     "h2_norm",
     "hinf_norm",
@@ -57,11 +58,13 @@ __all__ = [
     "lyap_chol",
     "metrics",
     "modal_reduce",
+    "monitor",
     "pod_reduce",
     "projection",
     "reduce",
     "run_study",
     "simulate",
     "study",
+    "tracking",
 ]
 __version__ = "0.1.0"

@@ -13,7 +13,6 @@ in-band and out-of-band H-infinity errors. :func:`run_study` writes ``study.csv`
 from __future__ import annotations
 
 import csv
-import dataclasses
 import math
 import time
 import warnings
@@ -342,8 +341,3 @@ def run_study(
         write_report(result)
     result.seconds = time.perf_counter() - t0
     return result
-
-
-def replace(cfg: StudyConfig, **changes: Any) -> StudyConfig:
-    """``dataclasses.replace`` followed by validation."""
-    return validate(dataclasses.replace(cfg, **changes))
