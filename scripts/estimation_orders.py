@@ -51,7 +51,8 @@ def main() -> None:
         "",
         "Ratio of the reduced steady-state filter's tip-heave RMS error to the full 182-state",
         f"filter's ({1e3 * full:.4f} mm), same 30 s record of 26 markers at "
-        f"{cfg.camera_rate_hz:g} fps, 0.1 px noise. Produced by `python scripts/estimation_orders.py`.",
+        f"{cfg.camera_rate_hz:g} fps, 0.1 px noise. Produced by "
+        "`python scripts/estimation_orders.py`.",
         "",
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
