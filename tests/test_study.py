@@ -257,3 +257,18 @@ def test_cli_reduce_info_flutter(tmp_path, capsys):
         cli.main(["reduce", str(bench_path("CDplayer")), "--order", "120", "--out", str(rom_path)])
         == 2
     )
+
+
+def test_cli_study_runs_a_small_config(tmp_path, capsys):
+    cfg = tmp_path / "tiny.toml"
+    cfg.write_text(
+        '[wing]\nmodels = ["asjes"]\n[excitation]\nduration = 10.0\n'
+        '[reduction]\nmethods = ["bt", "mflmr"]\norders = [2, 6]\n'
+        "[report]\npaper_orders = [2, 6]\njobs = 1\n"
+    )
+    out = tmp_path / "o"
+    assert cli.main(["study", "--config", str(cfg), "--out", str(out), "--quiet"]) == 0
+    rows = study.read_csv(out / "study.csv")
+    assert len(rows) == 2 * 2 * 2 and all(r["stable"] is True for r in rows)
+    assert config.load(out / "config.toml").models == ("asjes",)  # the settings used are kept
+    assert (out / "report.html").stat().st_size > 50_000 and capsys.readouterr().out == ""
