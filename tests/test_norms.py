@@ -111,3 +111,41 @@ def test_hinf_warns_when_not_certified(benchmarks):
     with pytest.warns(RuntimeWarning, match="did not settle"):
         low = wr.hinf_norm(sys, max_iter=1)
     assert low <= wr.hinf_norm(sys) * (1 + 1e-12)  # what it returns is a lower bound
+
+
+def test_band_limited_h2_against_quadrature():
+    import scipy.integrate as si
+
+    rng = np.random.default_rng(11)
+    A = np.array([[-0.3, 8.0, 0, 0], [-8.0, -0.3, 0, 0], [0, 0, -2.0, 40.0], [0, 0, -40.0, -2.0]])
+    sys = wr.StateSpace(
+        A,
+        rng.standard_normal((4, 2)),
+        rng.standard_normal((3, 4)),
+        0.1 * rng.standard_normal((3, 2)),
+    )
+
+    def f2(w):
+        G = sys.freqresp([w])[:, :, 0]
+        return float(np.sum(np.abs(G) ** 2))
+
+    for bands in ([(0.0, 5.0)], [(3.0, 12.0)], [(1.0, 9.0), (30.0, 50.0)]):
+        ref = (
+            sum(
+                si.quad(
+                    f2,
+                    lo,
+                    hi,
+                    limit=400,
+                    epsabs=0,
+                    epsrel=1e-12,
+                    points=[8.0] if lo < 8 < hi else None,
+                )[0]
+                for lo, hi in bands
+            )
+            / np.pi
+        )
+        assert wr.h2_norm(sys, band=bands) == pytest.approx(np.sqrt(ref), rel=1e-8)
+    strict = wr.StateSpace(A, sys.B, sys.C)
+    assert wr.h2_norm(strict, band=(0.0, np.inf)) == pytest.approx(wr.h2_norm(strict), rel=1e-10)
+    assert wr.h2_norm(sys, band=(1.0, np.inf)) == np.inf

@@ -168,8 +168,10 @@ def band_errors(
     Returns ``hinf_band`` and ``hinf_out`` (H-infinity norms of ``full - rom`` over
     the band(s) and over their complement), the same relative to ``full``'s norm over
     the same ranges (``*_rel``; pass ``reference = (in-band, out-of-band)`` norms of
-    ``full`` to reuse them across many reduced models), and ``h2``, the H2 norm of the
-    error (``inf`` when the feed-throughs differ; skipped when ``h2`` is false).
+    ``full`` to reuse them across many reduced models), and ``h2``, ``h2_band``,
+    ``h2_out``, the H2 norms of the error over all frequencies, the band and its
+    complement (:func:`wingrom.h2_norm`; ``inf`` where a feed-through difference meets an
+    unbounded range; skipped when ``h2`` is false).
     """
     _stable(full, "full")
     _stable(rom, "rom")
@@ -186,6 +188,8 @@ def band_errors(
     res["hinf_out_rel"] = res["hinf_out"] / max(reference[1], 1e-300) if out_bands else 0.0
     if h2:
         res["h2"] = h2_norm(err)
+        res["h2_band"] = h2_norm(err, band=bands)
+        res["h2_out"] = h2_norm(err, band=out_bands) if out_bands else 0.0
     return res
 
 

@@ -18,7 +18,7 @@ import scipy.linalg as sla
 from scipy.optimize import minimize_scalar
 
 from .errors import WingromError
-from .lyapunov import lyap_chol, parse_bands
+from .lyapunov import band_apply, lyap_chol, parse_bands
 from .system import StateSpace
 
 
@@ -132,13 +132,39 @@ def hinf_norm(
     return (gamma, wpk) if return_frequency else gamma
 
 
-def h2_norm(sys: Any) -> float:
-    """H2 norm ``sqrt(trace(C P C^T))`` from the Cholesky factor of ``P`` (``inf`` if D != 0)."""
+def h2_norm(sys: Any, band: Any = None) -> float:
+    """H2 norm, over all frequencies or over ``band`` (rad/s; a list of bands allowed).
+
+    ``||G||_2^2 = (1/2 pi) int ||G(j w)||_F^2 dw`` over the band and its mirror image.
+    Unbounded: ``trace(C P C^T)`` from the Cholesky factor of ``P`` (``inf`` if D != 0).
+    Band-limited, with the Gawronski-Juang Gramian ``P_Omega = S P + P S^T`` (eq 8):
+    ``trace(C P_Omega C^T) + 2 trace(C S B D^T) + (1/pi) sum (w2 - w1) ||D||_F^2``, from
+    ``S^T C^T`` (one triangular logarithm per band edge) and the factor of ``P``; finite
+    for a bounded band even when ``D != 0``.
+    """
     if not isinstance(sys, StateSpace):
         raise WingromError(f"sys: expected a wingrom.StateSpace, got {type(sys).__name__}")
     sys.schur.require_stable("sys.A")
-    if np.any(sys.D != 0):
+    if band is None:
+        if np.any(sys.D != 0):
+            return float("inf")
+        if sys.n == 0:
+            return 0.0
+        return float(np.linalg.norm(sys.C @ lyap_chol(sys.schur, sys.B), "fro"))
+    bands = parse_bands(band)
+    dn2 = float(np.sum(sys.D**2))
+    if dn2 > 0 and any(np.isinf(hi) for _, hi in bands):
         return float("inf")
-    if sys.n == 0:
+    terms = [dn2 * sum(hi - lo for lo, hi in bands) / np.pi if dn2 > 0 else 0.0]
+    if sys.n:
+        n = sys.n
+        SCt = band_apply(sys.schur, bands, np.zeros((n, 0)), sys.C.T)[1]  # S^T C^T
+        Zc = lyap_chol(sys.schur, sys.B)
+        terms.append(2.0 * float(np.sum((SCt.T @ Zc) * (sys.C @ Zc))))
+        terms.append(2.0 * float(np.sum((SCt.T @ sys.B) * sys.D)))
+    val = sum(terms)
+    if val < 0:  # a norm squared: only round-off of a (near) zero result may be negative
+        if val < -1e-10 * max(abs(t) for t in terms):
+            raise WingromError(f"band: H2 norm squared came out negative ({val:.3g})")
         return 0.0
-    return float(np.linalg.norm(sys.C @ lyap_chol(sys.schur, sys.B), "fro"))
+    return float(np.sqrt(val))
