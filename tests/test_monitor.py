@@ -57,3 +57,10 @@ def test_cli_estimate_bad_config_exits_2(tmp_path, capsys):
     assert cli.main(["estimate", "--config", str(bad), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "est_band_hz" in err[0] and "Nyquist" in err[0]
+
+
+def test_full_filter_error_matches_its_own_covariance(run):
+    """The 182-state filter's model is the truth: its actual RMS error is its claimed sigma."""
+    res, _ = run
+    n = res.numbers
+    assert n["rms_error_mm"]["full_ss"] == pytest.approx(n["tip_sigma_mm"]["full_ss"], rel=0.1)

@@ -233,6 +233,7 @@ class SteadyStateFilter:
         Sig = H @ self.P @ H.T + R
         cf = sla.cho_factor(Sig)
         self.Kf = sla.cho_solve(cf, H @ self.P).T  # filtered-state gain
+        self.P_filtered = self.P - self.Kf @ (H @ self.P)  # a posteriori covariance
         self.Ks = sla.cho_solve(cf, S.T).T  # cross-covariance term of the predictor
         n = model.n
         # one product per frame: [x_f; x_next] = W [x_pred; z - z0]

@@ -143,8 +143,15 @@ def run_estimation(
     t_red = time.perf_counter() - t0
     data = record(s, cfg, cfg.seed)
     full_m, rom_m = filter_model(s, s.cam_sys, cfg), filter_model(s, rom, cfg)
-    tip_full = estimate.SteadyStateFilter(full_m).run(data["z"]) @ s.cam_sys.C[-1]
-    tip_rom = estimate.SteadyStateFilter(rom_m).run(data["z"]) @ rom.C[-1]
+    ss_full, ss_rom = estimate.SteadyStateFilter(full_m), estimate.SteadyStateFilter(rom_m)
+    tip_full = ss_full.run(data["z"]) @ s.cam_sys.C[-1]
+    tip_rom = ss_rom.run(data["z"]) @ rom.C[-1]
+    # each filter's own claim for its tip-heave error (1 sigma, steady state)
+    c_full, c_rom = s.cam_sys.C[-1], rom.C[-1]
+    res.numbers["tip_sigma_mm"] = {
+        "full_ss": 1e3 * float(np.sqrt(c_full @ ss_full.P_filtered @ c_full)),
+        "reduced_ss": 1e3 * float(np.sqrt(c_rom @ ss_rom.P_filtered @ c_rom)),
+    }
     tv = estimate.kalman_filter(rom_m, data["z"])
     drop = record(s, cfg, cfg.seed, dropout=0.5)
     tv_drop = estimate.kalman_filter(rom_m, drop["z"])
@@ -263,8 +270,19 @@ def _figures(res: EstimationResult, out: Path, cfg: StudyConfig) -> list[tuple[s
     )
     a1.set_ylabel("tip heave (mm)")
     a1.legend(fontsize=7)
+    sig = res.numbers["tip_sigma_mm"]
+    for key, color in (("full_ss", "C0"), ("reduced_ss", "C1")):
+        a2.axhspan(-2 * sig[key], 2 * sig[key], color=color, alpha=0.12, lw=0)
     a2.plot(t[win], 1e3 * (S["tip_full"] - S["tip"])[win], lw=0.8, label="full-order error")
     a2.plot(t[win], 1e3 * (S["tip_rom"] - S["tip"])[win], lw=0.8, label="reduced error")
+    a2.text(
+        0.01,
+        0.04,
+        f"shaded: each filter's ±2σ (full {sig['full_ss']:.3f} mm, reduced "
+        f"{sig['reduced_ss']:.3f} mm)",
+        transform=a2.transAxes,
+        fontsize=7,
+    )
     a2.set_ylabel("error (mm)")
     a2.set_xlabel("t (s)")
     a2.legend(fontsize=7)
@@ -357,7 +375,9 @@ def summary_lines(numbers: dict[str, Any]) -> list[str]:
         f"error peaks at {numbers['occlusion_max_error_mm']:.3f} mm and is back to "
         f"{numbers['occlusion_recovered_rms_mm']:.4f} mm RMS 0.2-1.2 s after it.",
         f"NIS inside its 95 % chi-square band on {100 * numbers['nis_within_95']:.1f} % of "
-        "frames (reduced model, full-order truth).",
+        "frames (reduced model, full-order truth); the filters' own 1σ tip-heave error: "
+        f"full {numbers['tip_sigma_mm']['full_ss']:.4f} mm, reduced "
+        f"{numbers['tip_sigma_mm']['reduced_ss']:.4f} mm.",
     ]
     pred = numbers.get("flutter_margin_prediction")
     out.append(
