@@ -89,3 +89,16 @@ def test_one_minus_cosine_cs25():
     assert np.all(w[t < 0.5] == 0) and np.all(w[t > 0.5 + 2 * H / V + 1e-9] == 0)
     with pytest.raises(wr.WingromError, match="H"):
         gust.one_minus_cosine(V, 200.0)
+
+
+def test_shaped_model_equals_the_series_connection():
+    from wingrom import aero
+
+    sys = aero.Wing.seed().state_space(30.0, inputs="gust", outputs=["tip_heave"])
+    f = gust.dryden_filter(30.0, 1.5, 300.0)
+    g = gust.shaped(sys, f)
+    assert g.n == sys.n + 2 and g.ninputs == 1
+    w = np.array([0.5, 3.0, 20.0, 150.0])
+    # G_shaped(jw) = G(jw) [1 ... 1]^T H(jw): the frozen gust reaches every section
+    expect = sys.freqresp(w)[0].sum(axis=0) * f.freqresp(w)[0, 0]
+    assert np.allclose(g.freqresp(w)[0, 0], expect, rtol=1e-8)

@@ -10,6 +10,8 @@
   the sampled sequence has variance ``sigma^2`` and the Dryden spectrum at any rate.
   :func:`dryden_parameters` gives the specification's low-altitude scale length and
   intensity.
+* :func:`shaped` - a model driven through a shaping filter, so its input is white
+  noise (the process-noise model of a Kalman filter under Dryden turbulence).
 * :func:`one_minus_cosine` - the discrete gust of CS-25.341(a):
   ``U = (U_ds / 2)(1 - cos(pi s / H))`` for ``0 <= s <= 2H`` with the design velocity
   ``U_ds = U_ref F_g (H / 106.68 m)^(1/6)`` (:func:`design_gust_velocity`).
@@ -218,3 +220,33 @@ def one_minus_cosine(
     s = V * (t - start)
     w = np.where((s >= 0) & (s <= 2 * H), 0.5 * U * (1 - np.cos(np.pi * s / H)), 0.0)
     return t, np.repeat(w[:, None], channels, axis=1)
+
+
+def shaped(sys: StateSpace, filt: StateSpace) -> StateSpace:
+    """``sys`` driven through the shaping filter ``filt`` (e.g. :func:`dryden_filter`).
+
+    Every input of ``sys`` receives the filter's single output (a frozen gust field on an
+    unswept wing), so the result's only input is the filter's white noise and a Kalman
+    filter on it takes its process noise straight from the gust model. States are those
+    of ``sys`` followed by the filter's.
+    """
+    if filt.noutputs != 1:
+        raise WingromError(f"filt: must have one output, has {filt.noutputs}")
+    m = sys.ninputs
+    Cf = np.ones((m, 1)) @ filt.C
+    Df = np.ones((m, 1)) @ filt.D
+    n, nf = sys.n, filt.n
+    A = np.block([[sys.A, sys.B @ Cf], [np.zeros((nf, n)), filt.A]])
+    B = np.vstack([sys.B @ Df, filt.B])
+    C = np.hstack([sys.C, sys.D @ Cf])
+    out = StateSpace(
+        A,
+        B,
+        C,
+        sys.D @ Df,
+        state_names=[*sys.state_names, *(f"gust_filter_{k + 1}" for k in range(nf))],
+        input_names=list(filt.input_names),
+        output_names=list(sys.output_names),
+    )
+    out.meta.update(sys.meta)
+    return out
