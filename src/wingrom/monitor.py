@@ -104,13 +104,17 @@ class EstimationResult:
 def _tracked_pair(ref: aero.FlutterResult) -> tuple[int, int]:
     """Tracked-mode indices of the critical mode and its coalescing partner.
 
-    The critical mode is the one least damped at the end of the sweep; its partner is
-    the aerodynamically coupled mode (damping varying along the sweep) nearest to it
-    in frequency there, as in bending-torsion flutter.
+    The critical mode is the one least damped just past the flutter speed (the end of
+    the sweep if it stays stable); its partner is the aerodynamically coupled mode
+    (damping varying along the sweep) nearest to it in frequency there, as in
+    bending-torsion flutter.
     """
-    crit = int(np.nanargmin(ref.damping[-1]))
+    k = -1
+    if ref.speed is not None:
+        k = int(min(np.searchsorted(ref.speeds, ref.speed), ref.speeds.size - 1))
+    crit = int(np.nanargmin(ref.damping[k]))
     coupled = np.nanmax(ref.damping, axis=0) - np.nanmin(ref.damping, axis=0) > 0.01
-    gap = np.abs(ref.freq[-1] - ref.freq[-1, crit])
+    gap = np.abs(ref.freq[k] - ref.freq[k, crit])
     gap[~coupled] = np.inf
     gap[crit] = np.inf
     return crit, int(np.nanargmin(gap))
@@ -119,7 +123,7 @@ def _tracked_pair(ref: aero.FlutterResult) -> tuple[int, int]:
 def _nominal(ref: aero.FlutterResult, mode: int, V: float) -> complex:
     z = float(np.interp(V, ref.speeds, ref.damping[:, mode]))
     w = float(np.interp(V, ref.speeds, ref.freq[:, mode]))
-    mag = w / np.sqrt(max(1.0 - z * z, 1e-12))
+    mag = w / np.sqrt(max(1.0 - z * z, 1e-12))  # tracked modes are oscillatory: z < 1
     return complex(-z * mag, w)
 
 
