@@ -147,3 +147,97 @@ def test_parse_bands_errors(band, match):
     with pytest.raises(wr.BandError, match="band") as exc:
         parse_bands(band)
     assert match in str(exc.value)
+
+
+def _modal(n, seed, decades=4.0):
+    rng = np.random.default_rng(seed)
+    k = n // 2
+    wn = 10.0 ** rng.uniform(0, decades, k)
+    z = rng.uniform(0.005, 0.05, k)
+    A = np.zeros((n, n))
+    for i in range(k):
+        s_, wd = -z[i] * wn[i], wn[i] * np.sqrt(1 - z[i] ** 2)
+        A[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = [[s_, wd], [-wd, s_]]
+    if n % 2:  # one real pole shifts the 2x2 blocks so that some straddle a block seam
+        A[-1, -1] = -5.0
+    Q = np.linalg.qr(rng.standard_normal((n, n)))[0]
+    return Q @ A @ Q.T, Q @ rng.standard_normal((n, 2))
+
+
+@pytest.mark.parametrize("n, seed", [(300, 0), (257, 1)])
+def test_blocked_hammarling_matches_sb03od(n, seed):
+    """The block recursion (several blocks, 2x2 blocks at the seams) against SLICOT SB03OD."""
+    import slycot
+
+    from wingrom.lyapunov import _BLOCK
+
+    A, B = _modal(n, seed)
+    sf = wr.SchurForm.of(A)
+    assert n > 2 * _BLOCK
+    seams = [n - k * _BLOCK for k in range(1, n // _BLOCK + 1)]
+    if n % 2:
+        assert any(sf.T[lo, lo - 1] != 0 for lo in seams if lo > 0)  # the seam moves
+    R = lyap_chol(sf, B)
+    # SLICOT on the same (scaled) Schur form, the reference the blocking must reproduce
+    work = np.zeros((n, n), order="F")
+    work[:, :2] = B / sf.d[:, None]
+    U, scale, _ = slycot.sb03od(
+        n, 2, np.array(sf.T, order="F"), np.array(sf.U, order="F"), work, "C", fact="F", trans="T"
+    )
+    Rref = sf.d[:, None] * np.triu(U[:n, :n]) / scale
+    s, sref = np.linalg.svd(R, compute_uv=False), np.linalg.svd(Rref, compute_uv=False)
+    keep = sref > 1e-7 * sref[0]
+    assert np.allclose(s[keep], sref[keep], rtol=1e-9)
+    P = R @ R.T  # backward error of the computed solution
+    res = np.linalg.norm(A @ P + P @ A.T + B @ B.T)
+    assert res <= 1e-12 * (2 * np.linalg.norm(A) * np.linalg.norm(P) + np.linalg.norm(B) ** 2)
+
+
+def test_blocked_hammarling_falls_back_on_rank_deficient_gramians(monkeypatch):
+    """A one-input chain has a numerically low-rank Gramian: the blocks stop, SB03OD finishes."""
+    import wingrom.lyapunov as lyap
+
+    sizes = []
+    inner = lyap._sb03od_schur
+    monkeypatch.setattr(lyap, "_sb03od_schur", lambda T, B: sizes.append(T.shape[0]) or inner(T, B))
+    n = 200
+    A = -np.eye(n) + np.diag(np.full(n - 1, 0.5), 1)
+    B = np.zeros((n, 1))
+    B[-1] = 1.0
+    sf = wr.SchurForm.of(A)
+    R = lyap_chol(sf, B)
+    P = R @ R.T
+    assert np.linalg.norm(A @ P + P @ A.T + B @ B.T) <= 1e-12 * np.linalg.norm(B) ** 2
+    assert np.all(np.isfinite(R))
+    assert sizes == [lyap._BLOCK, n]  # first block ill-conditioned -> whole problem to SB03OD
+
+
+def test_complex_schur_form_matches_scipy_rsf2csf():
+    rng = np.random.default_rng(4)
+    A = rng.standard_normal((60, 60))
+    sf = wr.SchurForm.of(A)
+    Tc, Z = sf.complex_form
+    Tr, _ = sla.rsf2csf(sf.T, sf.U)
+    assert np.all(np.tril(Tc, -1) == 0)
+    assert np.linalg.norm(Z.conj().T @ Z - np.eye(60)) < 1e-13
+    Ab = sf.U @ sf.T @ sf.U.T  # the balanced matrix the form describes
+    assert np.linalg.norm(Z @ Tc @ Z.conj().T - Ab) < 1e-13 * np.linalg.norm(Ab)
+    # same eigenvalues on the diagonal, in the same positions as SciPy's
+    assert np.allclose(np.diag(Tc), np.diag(Tr), atol=1e-12)
+
+
+def test_thin_logarithm_matches_scipy_logm_on_the_wing():
+    """The thin-block Pade step reproduces log(j w I - T) B of SciPy's logm (13-fold lags)."""
+    from wingrom import aero
+    from wingrom.lyapunov import _log_apply
+
+    sys = aero.Wing.seed().state_space(20.0, outputs=["tip_heave"]).equilibrated
+    sf = sys.schur
+    Tc, Z = sf.complex_form
+    M = 1j * 2 * np.pi * 150 * np.eye(sf.n) - Tc
+    X = Z.conj().T @ (sys.B / sf.d[:, None])
+    Y = Z.T @ (sys.C.T * sf.d[:, None])
+    L = sla.logm(M)
+    ax, ay = _log_apply(M, X, Y)
+    assert np.linalg.norm(ax - L @ X) <= 1e-12 * np.linalg.norm(L @ X)
+    assert np.linalg.norm(ay - L.T @ Y) <= 1e-12 * np.linalg.norm(L.T @ Y)

@@ -116,14 +116,47 @@ def _absolute_factor(
     return np.hstack([P, N]), (P.shape[1], N.shape[1])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class GramianFactors:
-    """Cholesky-type factors with ``P = Zc Zc^T`` and ``Q = Zo Zo^T``."""
+    """Cholesky-type factors with ``P = Zc Zc^T`` and ``Q = Zo Zo^T``.
 
-    Zc: np.ndarray
-    Zo: np.ndarray
+    Given as dense ``n x n`` arrays, or (``bt``, ``mflmr``) as the triangular factors
+    ``Sc, So`` in the Schur basis ``sf`` of :func:`~wingrom.lyapunov.lyap_chol`, from which
+    ``Zo^T Zc = So^T J Sc`` and the few projection columns are formed without ever
+    building the dense factors.
+    """
+
+    Zc_dense: np.ndarray | None = None
+    Zo_dense: np.ndarray | None = None
     L: np.ndarray | None = None  # B = Bhat @ L (modified methods)
     K: np.ndarray | None = None  # C = K @ Chat
+    Sc: np.ndarray | None = None
+    So: np.ndarray | None = None
+    sf: SchurForm | None = None
+
+    def zc_times(self, V: np.ndarray) -> np.ndarray:
+        if self.Sc is None:
+            return self.Zc_dense @ V
+        return self.sf.d[:, None] * (self.sf.U @ (self.Sc @ V))
+
+    def zo_times(self, V: np.ndarray) -> np.ndarray:
+        if self.So is None:
+            return self.Zo_dense @ V
+        return (self.sf.U @ (self.So @ V)[::-1]) / self.sf.d[:, None]
+
+    def cross(self) -> np.ndarray:
+        """``Zo^T Zc`` (its singular values are the Hankel singular values)."""
+        if self.Sc is None:
+            return self.Zo_dense.T @ self.Zc_dense
+        return self.So.T @ self.Sc[::-1]
+
+    @property
+    def Zc(self) -> np.ndarray:
+        return self.zc_times(np.eye(self.sf.n)) if self.Zc_dense is None else self.Zc_dense
+
+    @property
+    def Zo(self) -> np.ndarray:
+        return self.zo_times(np.eye(self.sf.n)) if self.Zo_dense is None else self.Zo_dense
 
 
 class Balancer:
@@ -205,8 +238,7 @@ class Balancer:
         self.schur.require_stable("sys.A")
         self.inertia: dict[str, tuple[int, int]] | None = None
         self.factors = self._factors()
-        Zc, Zo = self.factors.Zc, self.factors.Zo
-        U, s, Vt = np.linalg.svd(Zo.T @ Zc, full_matrices=False)
+        U, s, Vt = np.linalg.svd(self.factors.cross(), full_matrices=False)
         self._U, self._V = U, Vt.T
         self.hsv: np.ndarray = s
         self.nmin = int(np.sum(s > self.rank_tol * s[0])) if s.size and s[0] > 0 else 0
@@ -216,7 +248,11 @@ class Balancer:
     def _factors(self) -> GramianFactors:
         sf, B, C = self.schur, self._work.B, self._work.C
         if self.method == "bt":
-            return GramianFactors(lyap_chol(sf, B), lyap_chol(sf, C, observability=True))
+            return GramianFactors(
+                Sc=lyap_chol(sf, B, schur_coordinates=True),
+                So=lyap_chol(sf, C, observability=True, schur_coordinates=True),
+                sf=sf,
+            )
         if self.method == "bpod":
             return GramianFactors(*empirical_factors(self._work, self.snapshot_times))
         # Indefinite right-hand sides of the frequency-limited Lyapunov equations:
@@ -234,7 +270,11 @@ class Balancer:
             if np.linalg.norm(K @ Ch - C) > 1e-8 * np.linalg.norm(C):
                 K = None
             return GramianFactors(
-                lyap_chol(sf, Bh), lyap_chol(sf, Ch, observability=True), L=L, K=K
+                L=L,
+                K=K,
+                Sc=lyap_chol(sf, Bh, schur_coordinates=True),
+                So=lyap_chol(sf, Ch, observability=True, schur_coordinates=True),
+                sf=sf,
             )
         # flbt and mflmr-seed need the frequency-limited Gramians themselves
         rt = self.rank_tol
@@ -299,8 +339,8 @@ class Balancer:
         """
         r = order
         d = 1.0 / np.sqrt(self.hsv[:r])
-        T = (self.factors.Zc @ self._V[:, :r]) * d
-        W = (self.factors.Zo @ self._U[:, :r]) * d
+        T = self.factors.zc_times(self._V[:, :r]) * d
+        W = self.factors.zo_times(self._U[:, :r]) * d
         return W, T
 
     def balanced_realization(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
