@@ -24,8 +24,11 @@ demo: $(STAMP)
 	$(BIN)/wingrom estimate --out out/
 	$(BIN)/wingrom study --out out/
 
+# Two workers (one per core), whole test files per worker so module fixtures run once;
+# one BLAS thread per worker so the two do not oversubscribe the cores.
 test: $(STAMP) browser
-	$(BIN)/python -m pytest -q
+	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 \
+	  $(BIN)/python -m pytest -q -n 2 --dist loadfile
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks scripts

@@ -241,3 +241,46 @@ def test_thin_logarithm_matches_scipy_logm_on_the_wing():
     ax, ay = _log_apply(M, X, Y)
     assert np.linalg.norm(ax - L @ X) <= 1e-12 * np.linalg.norm(L @ X)
     assert np.linalg.norm(ay - L.T @ Y) <= 1e-12 * np.linalg.norm(L.T @ Y)
+
+
+@pytest.mark.parametrize("damping", ["modal", "asjes"])
+def test_eigenbasis_route_matches_scipy_logm_on_the_wing(damping):
+    """S(w) B and S(w)^T C^T through the eigenvectors agree with SciPy's logm (eq 7)."""
+    from wingrom import aero
+
+    sys = aero.Wing.seed().state_space(20.0, damping=damping, outputs=["tip_heave"])
+    sf = sys.equilibrated.schur
+    assert sf.eigenbasis[2] <= wr.lyapunov._EIG_COND_MAX  # the wing takes this route
+    Tc, Z = sf.complex_form
+    B, C = sys.equilibrated.B, sys.equilibrated.C
+    bands = [(2 * np.pi * 5, 2 * np.pi * 150)]
+    SB, SC = band_apply(sf, bands, B, C.T, method="eig")
+    # reference: SciPy's logm of the triangular factor j w I - Tc per edge (accurate there;
+    # on the full, unscaled j w I - A it warns and is only good to ~1e-9 for this wing)
+    L = sum(
+        sign * sla.logm(1j * w * np.eye(sf.n) - Tc)
+        for w, sign in ((bands[0][1], 1.0), (bands[0][0], -1.0))
+    )
+    S = sf.d[:, None] * (Z @ L @ Z.conj().T).imag / np.pi / sf.d[None, :]
+    assert np.linalg.norm(SB - S @ B) <= 1e-12 * np.linalg.norm(S @ B)
+    assert np.linalg.norm(SC - S.T @ C.T) <= 1e-12 * np.linalg.norm(S.T @ C.T)
+
+
+def test_defective_cluster_takes_the_logarithm_route():
+    """Coupled repeated eigenvalues (Jordan-like): the eigenvector basis is refused."""
+    rng = np.random.default_rng(1)
+    A = np.kron(np.eye(13), np.diag([-0.3, -2.0])) + np.triu(0.2 * rng.standard_normal((26, 26)), 1)
+    sf = wr.SchurForm.of(A)
+    assert not sf.eigenbasis[2] <= wr.lyapunov._EIG_COND_MAX
+    B = rng.standard_normal((26, 2))
+    auto = band_apply(sf, [(0.0, 1.5)], B, B)
+    logm = band_apply(sf, [(0.0, 1.5)], B, B, method="logm")
+    np.testing.assert_array_equal(auto[0], logm[0])
+    ref = _quad_S(A, 1.5) @ B
+    assert np.linalg.norm(auto[0] - ref) <= 1e-9 * np.linalg.norm(ref)
+
+
+def test_band_apply_rejects_unknown_route():
+    sf = wr.SchurForm.of(np.array([[-1.0]]))
+    with pytest.raises(wr.errors.MethodError, match="method"):
+        band_apply(sf, [(0.0, 1.0)], np.ones((1, 1)), np.ones((1, 1)), method="pade")

@@ -17,7 +17,10 @@ from scipy.stats import pearsonr
 import wingrom as wr
 from wingrom import cli, config, study
 
+# Every method but balanced POD, whose 4800-per-second impulse snapshots of the 78-input wing
+# take ~20 s a model (it is tested against BT in test_projection and runs in `make demo`).
 SMALL = config.StudyConfig(
+    methods=tuple(m for m in config.StudyConfig().methods if m != "bpod"),
     duration=20.0,
     extra_rates_hz=(400.0,),
     orders=(1, 2, 4, 10),

@@ -104,6 +104,14 @@ def _check_full_rank(M: np.ndarray, name: str) -> None:
         )
 
 
+def _svd(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Thin SVD by LAPACK GESDD (SciPy's build: faster here than NumPy's), GESVD if it fails."""
+    try:
+        return sla.svd(M, full_matrices=False, check_finite=False, lapack_driver="gesdd")
+    except np.linalg.LinAlgError:  # pragma: no cover - GESDD's rare non-convergence
+        return sla.svd(M, full_matrices=False, check_finite=False, lapack_driver="gesvd")
+
+
 def _absolute_factor(
     Zp: np.ndarray, Zn: np.ndarray, rtol: float
 ) -> tuple[np.ndarray, tuple[int, int]]:
@@ -238,7 +246,7 @@ class Balancer:
         self.schur.require_stable("sys.A")
         self.inertia: dict[str, tuple[int, int]] | None = None
         self.factors = self._factors()
-        U, s, Vt = np.linalg.svd(self.factors.cross(), full_matrices=False)
+        U, s, Vt = _svd(self.factors.cross())
         self._U, self._V = U, Vt.T
         self.hsv: np.ndarray = s
         self.nmin = int(np.sum(s > self.rank_tol * s[0])) if s.size and s[0] > 0 else 0
@@ -263,8 +271,10 @@ class Balancer:
         if self.method == "mflmr":
             Bh = np.hstack([Pc, Nc])
             Ch = np.hstack([Po, No]).T
-            L = np.linalg.lstsq(Bh, B, rcond=None)[0]
-            K = np.linalg.lstsq(Ch.T, C.T, rcond=None)[0].T
+            # The columns of B^ (and the rows of C^) are mutually orthogonal (scaled
+            # eigenvectors from split_rhs), so the least-squares L and K are projections.
+            L = (Bh.T @ B) / np.sum(Bh * Bh, axis=0)[:, None]
+            K = (C @ Ch.T) / np.sum(Ch * Ch, axis=1)[None, :]
             if np.linalg.norm(Bh @ L - B) > 1e-8 * np.linalg.norm(B):
                 L = None  # range(B) not inside range(B^): no a-priori bound
             if np.linalg.norm(K @ Ch - C) > 1e-8 * np.linalg.norm(C):
