@@ -109,7 +109,7 @@ def test_norm_errors():
 def test_hinf_warns_when_not_certified(benchmarks):
     sys = benchmarks["CDplayer"]
     with pytest.warns(RuntimeWarning, match="did not settle"):
-        low = wr.hinf_norm(sys, max_iter=1)
+        low = wr.hinf_norm(sys, max_iter=0)  # no level-set step: only the sampled lower bound
     assert low <= wr.hinf_norm(sys) * (1 + 1e-12)  # what it returns is a lower bound
 
 

@@ -27,6 +27,21 @@ def _sigma_max(sys: StateSpace, w: np.ndarray) -> np.ndarray:
     return np.array([np.linalg.norm(G[:, :, k], 2) for k in range(G.shape[2])])
 
 
+def _refine_peak(sys: StateSpace, a: float, b: float, points: int = 33, rounds: int = 6):
+    """Largest ``sigma_max`` found on ``[a, b]`` by nested grids (a lower bound, not a proof)."""
+    best, wbest = -1.0, a
+    for _ in range(rounds):
+        w = np.linspace(a, b, points)
+        sv = _sigma_max(sys, w)
+        k = int(np.argmax(sv))
+        if sv[k] > best:
+            best, wbest = float(sv[k]), float(w[k])
+        a, b = w[max(k - 1, 0)], w[min(k + 1, points - 1)]
+        if b - a <= 1e-12 * max(abs(b), 1e-300):
+            break
+    return best, wbest
+
+
 def _hamiltonian(sys: StateSpace, gamma: float) -> np.ndarray:
     A, B, C, D = sys.A, sys.B, sys.C, sys.D
     m = B.shape[1]
@@ -65,6 +80,11 @@ def hinf_norm(
         Frequency band(s) in rad/s; ``None`` means ``[0, inf]``.
     rtol : float
         Relative accuracy of the result.
+    max_iter : int
+        Level-set steps (one Hamiltonian eigenproblem each). The lower bound they start
+        from (the transfer function at the band edges and the poles' frequencies, sharpened
+        by nested grids around the two best) usually needs one step to be certified; when
+        the steps run out, the uncertified lower bound is returned with a ``RuntimeWarning``.
     return_frequency : bool
         Also return the peak frequency (rad/s; ``inf`` when the peak is ``sigma(D)``).
     """
@@ -86,6 +106,16 @@ def hinf_norm(
         sv = _sigma_max(sys, cand)
         k = int(np.argmax(sv))
         gamma, wpk = float(sv[k]), float(cand[k])
+        # Sharpen the lower bound near the best candidates with batched evaluations, so the
+        # first Hamiltonian eigenproblem (the expensive step) usually already certifies it.
+        for k in np.argsort(sv)[::-1][:2]:
+            lo, hi = next((a, b) for a, b in bands if a <= cand[k] <= b)
+            a = max(cand[k - 1] if k > 0 else lo, lo)
+            b = min(cand[k + 1] if k + 1 < cand.size else hi, hi)
+            if np.isfinite(b) and b > a:
+                val, wk = _refine_peak(sys, a, b)
+                if val > gamma:
+                    gamma, wpk = val, wk
     if any(np.isinf(hi) for _, hi in bands):
         sd = float(np.linalg.norm(sys.D, 2)) if sys.D.size else 0.0
         if sd > gamma:

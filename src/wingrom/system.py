@@ -177,14 +177,17 @@ class StateSpace:
         T, Z = sf.complex_form
         Bt = Z.conj().T @ (self.B / sf.d[:, None])
         Ct = (self.C * sf.d) @ Z
-        eye = np.eye(self.n)
+        M = np.asfortranarray(-T)  # s I - T, with only its diagonal rewritten per point
+        diag = np.diag(T).copy()
+        idx = np.arange(self.n)
         left = p < m  # solve with the smaller of C and B as right-hand side
         for k, sk in enumerate(s):
+            M[idx, idx] = sk - diag
             if left:
-                X = sla.solve_triangular(sk * eye - T, Ct.T, trans="T", check_finite=False)
+                X = sla.solve_triangular(M, Ct.T, trans="T", check_finite=False)
                 out[:, :, k] = X.T @ Bt + self.D
             else:
-                X = sla.solve_triangular(sk * eye - T, Bt, check_finite=False)
+                X = sla.solve_triangular(M, Bt, check_finite=False)
                 out[:, :, k] = Ct @ X + self.D
         return out
 
