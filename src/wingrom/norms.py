@@ -24,11 +24,17 @@ from .system import StateSpace
 
 def _sigma_max(sys: StateSpace, w: np.ndarray) -> np.ndarray:
     G = sys.freqresp(np.asarray(w, dtype=float))
-    return np.array([np.linalg.norm(G[:, :, k], 2) for k in range(G.shape[2])])
+    if min(G.shape[0], G.shape[1]) == 1:  # a row or column: its 2-norm is the Euclidean one
+        return np.sqrt(np.sum(np.abs(G) ** 2, axis=(0, 1)))
+    return np.linalg.svd(np.moveaxis(G, 2, 0), compute_uv=False)[:, 0]
 
 
-def _refine_peak(sys: StateSpace, a: float, b: float, points: int = 33, rounds: int = 6):
-    """Largest ``sigma_max`` found on ``[a, b]`` by nested grids (a lower bound, not a proof)."""
+def _refine_peak(sys: StateSpace, a: float, b: float, points: int = 9, rounds: int = 40):
+    """Largest ``sigma_max`` found on ``[a, b]`` (a lower bound, not a proof).
+
+    Nested grids: each round zooms to the two cells around its best point (a factor
+    ``(points - 1) / 2`` per round) until the bracket is ``1e-13`` of its right end.
+    """
     best, wbest = -1.0, a
     for _ in range(rounds):
         w = np.linspace(a, b, points)
@@ -37,7 +43,7 @@ def _refine_peak(sys: StateSpace, a: float, b: float, points: int = 33, rounds: 
         if sv[k] > best:
             best, wbest = float(sv[k]), float(w[k])
         a, b = w[max(k - 1, 0)], w[min(k + 1, points - 1)]
-        if b - a <= 1e-12 * max(abs(b), 1e-300):
+        if b - a <= 1e-13 * abs(b):
             break
     return best, wbest
 

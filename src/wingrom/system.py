@@ -163,6 +163,13 @@ class StateSpace:
         w = np.atleast_1d(real_matrix(w, "w", ndim=1) if np.ndim(w) else np.array([float(w)]))
         return self.evaluate(1j * w)
 
+    @cached_property
+    def _complex_coordinates(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(Tc, B~, C~)`` in the complex Schur basis, cached for repeated evaluations."""
+        sf = self.schur
+        T, Z = sf.complex_form
+        return T, Z.conj().T @ (self.B / sf.d[:, None]), (self.C * sf.d) @ Z
+
     def evaluate(self, s: Any) -> np.ndarray:
         """Transfer matrix at complex points ``s``; shape ``(p, m, len(s))``."""
         s = np.atleast_1d(np.asarray(s, dtype=complex))
@@ -173,10 +180,7 @@ class StateSpace:
         if self.n == 0:
             out[:] = self.D[:, :, None]
             return out
-        sf = self.schur
-        T, Z = sf.complex_form
-        Bt = Z.conj().T @ (self.B / sf.d[:, None])
-        Ct = (self.C * sf.d) @ Z
+        T, Bt, Ct = self._complex_coordinates
         M = np.asfortranarray(-T)  # s I - T, with only its diagonal rewritten per point
         diag = np.diag(T).copy()
         idx = np.arange(self.n)
