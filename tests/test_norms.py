@@ -104,6 +104,11 @@ def test_norm_errors():
         wr.hinf_norm(wr.StateSpace([[-1.0]], [[1.0]], [[1.0]]), band=(2.0, 1.0))
     with pytest.raises(wr.WingromError, match="sys"):
         wr.hinf_norm(np.eye(2))
+    stable = wr.StateSpace([[-1.0]], [[1.0]], [[1.0]])
+    with pytest.raises(wr.WingromError, match="max_iter"):
+        wr.hinf_norm(stable, max_iter=-1)
+    with pytest.raises(wr.WingromError, match="rtol"):
+        wr.hinf_norm(stable, rtol=0.0)
 
 
 def test_hinf_warns_when_not_certified(benchmarks):

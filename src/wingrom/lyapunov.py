@@ -452,14 +452,13 @@ def band_apply(
         return ax * sf.d[:, None], ay / sf.d[:, None]
     Xz, Yz = Z.conj().T @ Xs, Z.T @ Ys
     use_eig = method == "eig" or (method == "auto" and sf.eigenbasis[2] <= _EIG_COND_MAX)
-    if use_eig:
+    if use_eig:  # (sum of the edges' log(j w I - Tc)) X and its transpose applied to Y
         lam, V, _ = sf.eigenbasis
         g = sum(sign * np.log(1j * w - lam) for w, sign in finite)  # principal: Re > 0
         gx = V @ (g[:, None] * sla.solve_triangular(V, Xz, check_finite=False))
         gy = sla.solve_triangular(V, g[:, None] * (V.T @ Yz), trans="T", check_finite=False)
-        parts = [(gx, gy)]
     else:
-        parts = []
+        gx, gy = np.zeros_like(Xz), np.zeros_like(Yz)
         eye = np.eye(n)
         for w, sign in finite:
             M = 1j * w * eye - Tc
@@ -468,12 +467,12 @@ def band_apply(
             if got is None:  # many columns (e.g. the full S): form the logarithm once
                 Lt = _logm_impl(M)
                 got = (Lt @ Xz, Lt.T @ Yz)
-            parts.append((sign * got[0], sign * got[1]))
-    for gx, gy in parts:
-        if not (np.all(np.isfinite(gx)) and np.all(np.isfinite(gy))):
-            raise NonFiniteError("band: matrix logarithm failed (non-finite result)")
-        ax += (Z @ gx).imag / np.pi
-        ay += (Z.conj() @ gy).imag / np.pi
+            gx += sign * got[0]
+            gy += sign * got[1]
+    if not (np.all(np.isfinite(gx)) and np.all(np.isfinite(gy))):
+        raise NonFiniteError("band: matrix logarithm failed (non-finite result)")
+    ax += (Z @ gx).imag / np.pi
+    ay += (Z.conj() @ gy).imag / np.pi
     return ax * sf.d[:, None], ay / sf.d[:, None]
 
 

@@ -17,6 +17,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import minimize_scalar
 
+from ._checks import integer, positive_float
 from .errors import WingromError
 from .lyapunov import band_apply, lyap_chol, parse_bands
 from .system import StateSpace
@@ -97,6 +98,8 @@ def hinf_norm(
     if not isinstance(sys, StateSpace):
         raise WingromError(f"sys: expected a wingrom.StateSpace, got {type(sys).__name__}")
     sys.schur.require_stable("sys.A")
+    rtol = positive_float(rtol, "rtol")
+    max_iter = integer(max_iter, "max_iter", low=0)
     bands = parse_bands(band) if band is not None else [(0.0, np.inf)]
     # candidate frequencies: band edges, poles' natural and damped frequencies
     lam = sys.schur.eigenvalues
