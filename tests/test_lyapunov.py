@@ -212,6 +212,49 @@ def test_blocked_hammarling_falls_back_on_rank_deficient_gramians(monkeypatch):
     assert sizes == [lyap._BLOCK, n]  # first block ill-conditioned -> whole problem to SB03OD
 
 
+@pytest.mark.parametrize("damping", ["modal", "asjes"])
+def test_blocked_hammarling_keeps_graded_singular_blocks_of_the_wing(damping, monkeypatch):
+    """The wing's tip-heave observability factor: blocks singular to working precision.
+
+    Their TRCON estimate is ~4e-18, but W and N pass the identity check, so the blocks
+    stay (no full-size SB03OD call) and the factor equals SLICOT SB03OD's on the whole
+    equation: same Gramian to 1e-12, same significant singular values to 1e-9.
+    """
+    import slycot
+
+    import wingrom.lyapunov as lyap
+    from wingrom import aero
+
+    sys = aero.Wing.seed().state_space(30.0, damping=damping, outputs=["tip_heave"])
+    sys = sys.equilibrated
+    st = sys.schur.transposed
+    Cs = st.U.T @ (sys.C.T / st.d[:, None])
+    n = st.n
+    lo = n - lyap._BLOCK
+    first = lyap._sb03od_schur(st.T[lo:, lo:], Cs[lo:])
+    rcond = sla.lapack.dtrcon(first, norm="1", uplo="U", diag="N")[0]
+    assert rcond < 1.0 / lyap._COND_MAX  # the old gate sent all of it to SB03OD
+    sizes = []
+    inner = lyap._sb03od_schur
+    monkeypatch.setattr(lyap, "_sb03od_schur", lambda T, B: sizes.append(T.shape[0]) or inner(T, B))
+    R = lyap._hammarling_blocked(st.T, Cs)
+    assert max(sizes) <= lyap._BLOCK + 1
+    work = np.zeros((n, n), order="F")
+    work[:, :1] = Cs
+    U, scale, _ = slycot.sb03od(
+        n, 1, np.array(st.T, order="F"), np.eye(n, order="F"), work, "C", fact="F", trans="T"
+    )
+    Rref = np.triu(U[:n, :n]) / scale
+    Q, Qref = R @ R.T, Rref @ Rref.T
+    assert np.linalg.norm(Q - Qref) <= 1e-12 * np.linalg.norm(Qref)
+    s, sref = np.linalg.svd(R, compute_uv=False), np.linalg.svd(Rref, compute_uv=False)
+    keep = sref > 1e-7 * sref[0]
+    assert keep.sum() > 40
+    assert np.allclose(s[keep], sref[keep], rtol=1e-9)
+    res = np.linalg.norm(st.T @ Q + Q @ st.T.T + Cs @ Cs.T)
+    assert res <= 1e-12 * (2 * np.linalg.norm(st.T) * np.linalg.norm(Q) + np.linalg.norm(Cs) ** 2)
+
+
 def test_complex_schur_form_matches_scipy_rsf2csf():
     rng = np.random.default_rng(4)
     A = rng.standard_normal((60, 60))

@@ -47,6 +47,29 @@ def test_bt_hsv_agree_with_slicot_and_published(name, benchmarks):
         np.testing.assert_allclose(bal.hsv[:k], pub[:k], rtol=2e-5)
 
 
+@pytest.mark.parametrize("damping", ["modal", "asjes"])
+def test_bt_hsv_agree_with_slicot_on_the_wing(damping):
+    """The seed wing (78 gust inputs, tip heave), against AB09AD with its own scaling.
+
+    Its observability Gramian is numerically rank ~85 of 182 (the blocked Hammarling
+    keeps its singular blocks, see test_lyapunov). AB09AD needs EQUIL='S' here: without
+    scaling its HSVs of this badly scaled model are off by up to 0.3 % above 1e-7 sigma_1.
+    """
+    from wingrom import study
+    from wingrom.config import StudyConfig
+
+    sys = study.build_model(StudyConfig(), damping)
+    n, m, p = sys.n, sys.ninputs, sys.noutputs
+    *_, ref = slycot.ab09ad(
+        "C", "B", "S", n, m, p, sys.A.copy(), sys.B.copy(), sys.C.copy(), nr=1, tol=0.0
+    )
+    bal = wr.Balancer(sys, "bt")
+    sig = ref > 1e-7 * ref[0]
+    assert sig.sum() > 60
+    np.testing.assert_allclose(bal.hsv[sig], ref[sig], rtol=1e-8)
+    np.testing.assert_allclose(bal.hsv, ref, rtol=0, atol=1e-8 * ref[0])
+
+
 def test_ab09ad_example_reproduced():
     sys = ab09_example_system()
     res = read_slicot_res("AB09AD")

@@ -30,6 +30,7 @@ Everything here works from a single real Schur form ``A = U T U^T``
 
 References
 ----------
+Higham, N. J. (2002) Accuracy and Stability of Numerical Algorithms, 2nd ed. SIAM.
 Hammarling, S. J. (1982) Numerical solution of the stable, non-negative definite
 Lyapunov equation. IMA J. Numer. Anal. 2, 303-323.
 Kressner, D. (2008) Block variants of Hammarling's method for solving Lyapunov
@@ -232,10 +233,13 @@ class SchurForm:
 
 
 _BLOCK = 64  # rows of T per block of the blocked Hammarling recursion
-# A diagonal block of the factor worse conditioned than this ends the blocking (its inverse
-# enters W and N). 1e10 keeps the HSVs of every shared benchmark within 1.4e-9 (relative,
-# sigma_k > 1e-7 sigma_1) of SLICOT AB09AD's; tests/test_reduction.py checks 1e-8.
+# A block is accepted when its factor is well conditioned (LAPACK TRCON estimate at most
+# _COND_MAX; 1e10 keeps the HSVs of every shared benchmark within 1.4e-9, relative for
+# sigma_k > 1e-7 sigma_1, of SLICOT AB09AD's) or, failing that, when the computed W and N
+# satisfy their defining identity N + N^T + W W^T = 0 to _IDENTITY_MAX (relative).
+# tests/test_reduction.py and tests/test_lyapunov.py check both routes against SLICOT.
 _COND_MAX = 1e10
+_IDENTITY_MAX = 1e-12
 
 
 def _sb03od_schur(T: np.ndarray, B: np.ndarray) -> np.ndarray:
@@ -255,6 +259,38 @@ def _sb03od_schur(T: np.ndarray, B: np.ndarray) -> np.ndarray:
     return np.triu(U[:k, :k]) / scale
 
 
+def _block_step(
+    T22: np.ndarray, B2: np.ndarray, U22: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """``W = U22^{-1} B2`` and ``N = U22^{-1} T22 U22``, or ``None`` if not trustworthy.
+
+    Multiplying the block's equation ``T22 U22 U22^T + U22 U22^T T22^T + B2 B2^T = 0`` by
+    ``U22^{-1}`` on the left and ``U22^{-T}`` on the right gives ``N + N^T + W W^T = 0``:
+    however badly conditioned ``U22`` is, the exact ``W`` and ``N`` are bounded
+    (``||W||_2^2 <= 2 ||N||_2``; ``N`` is quasi-triangular with the eigenvalues of
+    ``T22`` on its diagonal blocks and ``-W W^T`` above them), which is why
+    Hammarling's column sweep is stable. The triangular solves of a graded Hammarling
+    factor are usually far more accurate than its condition number suggests (Higham
+    2002, Ch. 8); the identity tells, after the fact, whether they were: on the wing's
+    one-output observability factor (TRCON 4e-18) it holds to 1.5e-14 and the HSVs equal
+    the unblocked SB03OD route's, while the blocks of truly degenerate problems (the
+    one-input chain, heat models) miss it by O(1).
+    """
+    rcond = sla.lapack.dtrcon(U22, norm="1", uplo="U", diag="N")[0]
+    if not np.all(np.diag(U22) != 0.0):
+        return None
+    with np.errstate(all="ignore"):
+        W = sla.solve_triangular(U22, B2, check_finite=False)
+        N = sla.solve_triangular(U22, T22 @ U22, check_finite=False)
+        if rcond > 1.0 / _COND_MAX:
+            return W, N
+        gap = np.linalg.norm(N + N.T + W @ W.T)
+        size = np.linalg.norm(N) + np.linalg.norm(W) ** 2
+    if not gap <= _IDENTITY_MAX * size:  # also catches inf / NaN from the solves
+        return None
+    return W, N
+
+
 def _hammarling_blocked(T: np.ndarray, B: np.ndarray) -> np.ndarray:
     """Blocked Hammarling: upper-triangular ``U``, ``U U^T = P``, ``T P + P T^T + B B^T = 0``.
 
@@ -265,10 +301,11 @@ def _hammarling_blocked(T: np.ndarray, B: np.ndarray) -> np.ndarray:
     (LAPACK TRSYL) and the leading block is the same problem with
     ``B1 <- B1 - U12 W`` (still ``m`` columns). Blocks run bottom-up; the work is in
     matrix products and TRSYL instead of SB03OD's column sweep, about 9x faster at
-    ``n = 500`` and 15x at ``n = 1000``. Both ``W`` and ``N`` need ``U22^{-1}``: once
-    a block's factor has a LAPACK TRCON condition estimate above ``_COND_MAX`` (a
-    numerically rank-deficient Gramian), the whole remaining leading problem goes to
-    SB03OD, so accuracy never rests on a badly conditioned inverse.
+    ``n = 500`` and 15x at ``n = 1000``. Both ``W`` and ``N`` need ``U22^{-1}``: a
+    block is used when its factor is well conditioned or when the computed ``W`` and
+    ``N`` pass the identity check of :func:`_block_step`; otherwise the whole
+    remaining leading problem goes to SB03OD, so accuracy never rests on an inverse
+    that has visibly failed.
     """
     n = T.shape[0]
     B = B.copy()
@@ -283,12 +320,11 @@ def _hammarling_blocked(T: np.ndarray, B: np.ndarray) -> np.ndarray:
             break
         T22, B2 = T[lo:hi, lo:hi], B[lo:hi]
         U22 = _sb03od_schur(T22, B2)
-        rcond = sla.lapack.dtrcon(U22, norm="1", uplo="U", diag="N")[0]  # LAPACK estimate
-        if not rcond > 1.0 / _COND_MAX:
+        step = _block_step(T22, B2, U22)
+        if step is None:
             U[:hi, :hi] = _sb03od_schur(T[:hi, :hi], B[:hi])
             break
-        W = sla.solve_triangular(U22, B2, check_finite=False)
-        N = sla.solve_triangular(U22, T22 @ U22, check_finite=False)
+        W, N = step
         rhs = -(T[:lo, lo:hi] @ U22 + B[:lo] @ W.T)
         Y, scale, info = sla.lapack.dtrsyl(T[:lo, :lo], N, rhs, trana="N", tranb="T", isgn=1)
         if info < 0 or scale == 0:  # pragma: no cover - stable T11 and -N never meet
