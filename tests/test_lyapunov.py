@@ -255,6 +255,38 @@ def test_blocked_hammarling_keeps_graded_singular_blocks_of_the_wing(damping, mo
     assert res <= 1e-12 * (2 * np.linalg.norm(st.T) * np.linalg.norm(Q) + np.linalg.norm(Cs) ** 2)
 
 
+@pytest.mark.parametrize(
+    "speed, damping, outputs",
+    [
+        (5.0, "asjes", ["tip_pitch"]),
+        (30.0, "modal", ["tip_heave", "tip_pitch"]),
+        (60.0, "asjes", ["tip_pitch"]),
+    ],
+)
+def test_identity_checked_blocks_give_the_sb03od_hsvs_across_wing_configurations(
+    speed, damping, outputs, monkeypatch
+):
+    """Other speeds and outputs of the wing: the kept blocks change nothing that matters.
+
+    Reference: the same Balancer with the identity check off, i.e. SLICOT SB03OD on the
+    whole observability equation. At these configurations the HSVs near 1e-7 sigma_1
+    are only defined to ~1e-6 relative (AB09AD with and without scaling and wingrom with
+    and without equilibration spread that much), so the routes must agree far inside it.
+    """
+    import wingrom.lyapunov as lyap
+    from wingrom import aero
+
+    sys = aero.Wing.seed().state_space(speed, damping=damping, outputs=outputs)
+    fresh = lambda: wr.StateSpace(sys.A, sys.B, sys.C, sys.D)  # noqa: E731 - no shared cache
+    h = wr.Balancer(fresh(), "bt").hsv
+    monkeypatch.setattr(lyap, "_IDENTITY_MAX", 0.0)
+    ref = wr.Balancer(fresh(), "bt").hsv
+    sig = ref > 1e-7 * ref[0]
+    assert not np.array_equal(h, ref)  # the blocks did take the other route
+    np.testing.assert_allclose(h[sig], ref[sig], rtol=5e-8)
+    np.testing.assert_allclose(h, ref, rtol=0, atol=1e-9 * ref[0])
+
+
 def test_complex_schur_form_matches_scipy_rsf2csf():
     rng = np.random.default_rng(4)
     A = rng.standard_normal((60, 60))
