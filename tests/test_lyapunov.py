@@ -17,6 +17,19 @@ def _random_stable(n, m, p, seed):
     return A, rng.standard_normal((n, m)), rng.standard_normal((p, n))
 
 
+def _sb03od_reference(T, Q, B):
+    """SLICOT SB03OD for ``A = Q T Q^T`` (Schur form given): upper-triangular ``U``, ``U U^T = P``."""
+    import slycot
+
+    n, m = B.shape
+    work = np.zeros((n, max(n, m)), order="F")
+    work[:, :m] = B
+    U, scale, _ = slycot.sb03od(
+        n, m, np.array(T, order="F"), np.array(Q, order="F"), work, "C", fact="F", trans="T"
+    )
+    return np.triu(U[:n, :n]) / scale
+
+
 def test_sb03od_example_reproduced():
     header, nums = read_slicot_dat("SB03OD", 5)
     n, m = int(header[0]), int(header[1])
@@ -167,7 +180,6 @@ def _modal(n, seed, decades=4.0):
 @pytest.mark.parametrize("n, seed", [(300, 0), (257, 1)])
 def test_blocked_hammarling_matches_sb03od(n, seed):
     """The block recursion (several blocks, 2x2 blocks at the seams) against SLICOT SB03OD."""
-    import slycot
 
     from wingrom.lyapunov import _BLOCK
 
@@ -179,12 +191,7 @@ def test_blocked_hammarling_matches_sb03od(n, seed):
         assert any(sf.T[lo, lo - 1] != 0 for lo in seams if lo > 0)  # the seam moves
     R = lyap_chol(sf, B)
     # SLICOT on the same (scaled) Schur form, the reference the blocking must reproduce
-    work = np.zeros((n, n), order="F")
-    work[:, :2] = B / sf.d[:, None]
-    U, scale, _ = slycot.sb03od(
-        n, 2, np.array(sf.T, order="F"), np.array(sf.U, order="F"), work, "C", fact="F", trans="T"
-    )
-    Rref = sf.d[:, None] * np.triu(U[:n, :n]) / scale
+    Rref = sf.d[:, None] * _sb03od_reference(sf.T, sf.U, B / sf.d[:, None])
     s, sref = np.linalg.svd(R, compute_uv=False), np.linalg.svd(Rref, compute_uv=False)
     keep = sref > 1e-7 * sref[0]
     assert np.allclose(s[keep], sref[keep], rtol=1e-9)
@@ -220,7 +227,6 @@ def test_blocked_hammarling_keeps_graded_singular_blocks_of_the_wing(damping, mo
     stay (no full-size SB03OD call) and the factor equals SLICOT SB03OD's on the whole
     equation: same Gramian to 1e-12, same significant singular values to 1e-9.
     """
-    import slycot
 
     import wingrom.lyapunov as lyap
     from wingrom import aero
@@ -239,12 +245,7 @@ def test_blocked_hammarling_keeps_graded_singular_blocks_of_the_wing(damping, mo
     monkeypatch.setattr(lyap, "_sb03od_schur", lambda T, B: sizes.append(T.shape[0]) or inner(T, B))
     R = lyap._hammarling_blocked(st.T, Cs)
     assert max(sizes) <= lyap._BLOCK + 1
-    work = np.zeros((n, n), order="F")
-    work[:, :1] = Cs
-    U, scale, _ = slycot.sb03od(
-        n, 1, np.array(st.T, order="F"), np.eye(n, order="F"), work, "C", fact="F", trans="T"
-    )
-    Rref = np.triu(U[:n, :n]) / scale
+    Rref = _sb03od_reference(st.T, np.eye(n), Cs)
     Q, Qref = R @ R.T, Rref @ Rref.T
     assert np.linalg.norm(Q - Qref) <= 1e-12 * np.linalg.norm(Qref)
     s, sref = np.linalg.svd(R, compute_uv=False), np.linalg.svd(Rref, compute_uv=False)

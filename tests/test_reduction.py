@@ -22,10 +22,10 @@ def _markov(sys, k=6):
     return np.array(out)
 
 
-def _slycot_hsv(sys):
+def _slycot_hsv(sys, equil="N"):
     n, m, p = sys.n, sys.ninputs, sys.noutputs
     *_, hsv = slycot.ab09ad(
-        "C", "B", "N", n, m, p, sys.A.copy(), sys.B.copy(), sys.C.copy(), nr=1, tol=0.0
+        "C", "B", equil, n, m, p, sys.A.copy(), sys.B.copy(), sys.C.copy(), nr=1, tol=0.0
     )
     return hsv
 
@@ -59,10 +59,7 @@ def test_bt_hsv_agree_with_slicot_on_the_wing(damping):
     from wingrom.config import StudyConfig
 
     sys = study.build_model(StudyConfig(), damping)
-    n, m, p = sys.n, sys.ninputs, sys.noutputs
-    *_, ref = slycot.ab09ad(
-        "C", "B", "S", n, m, p, sys.A.copy(), sys.B.copy(), sys.C.copy(), nr=1, tol=0.0
-    )
+    ref = _slycot_hsv(sys, equil="S")
     bal = wr.Balancer(sys, "bt")
     sig = ref > 1e-7 * ref[0]
     assert sig.sum() > 60

@@ -276,9 +276,9 @@ def _block_step(
     the unblocked SB03OD route's, while the blocks of truly degenerate problems (the
     one-input chain, heat models) miss it by O(1).
     """
-    rcond = sla.lapack.dtrcon(U22, norm="1", uplo="U", diag="N")[0]
     if not np.all(np.diag(U22) != 0.0):
         return None
+    rcond = sla.lapack.dtrcon(U22, norm="1", uplo="U", diag="N")[0]
     with np.errstate(all="ignore"):
         W = sla.solve_triangular(U22, B2, check_finite=False)
         N = sla.solve_triangular(U22, T22 @ U22, check_finite=False)

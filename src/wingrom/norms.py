@@ -117,10 +117,10 @@ def hinf_norm(
         gamma, wpk = float(sv[k]), float(cand[k])
         # Sharpen the lower bound near the best candidates with batched evaluations, so the
         # first Hamiltonian eigenproblem (the expensive step) usually already certifies it.
-        for k in np.argsort(sv)[::-1][:2]:
-            lo, hi = next((a, b) for a, b in bands if a <= cand[k] <= b)
-            a = max(cand[k - 1] if k > 0 else lo, lo)
-            b = min(cand[k + 1] if k + 1 < cand.size else hi, hi)
+        for j in np.argsort(sv)[::-1][:2]:
+            lo, hi = next((a, b) for a, b in bands if a <= cand[j] <= b)
+            a = max(cand[j - 1] if j > 0 else lo, lo)
+            b = min(cand[j + 1] if j + 1 < cand.size else hi, hi)
             if np.isfinite(b) and b > a:
                 val, wk = _refine_peak(sys, a, b)
                 if val > gamma:
