@@ -18,6 +18,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from wingrom import estimation
+from wingrom.lti._files import write_text
 from wingrom.reduction import Balancer
 from wingrom.study import config, scenario
 
@@ -62,7 +63,7 @@ def main() -> None:
     out["states"] = {"full": s.cam_sys.n, "reduced": rom.n, "measurements": int(s.z0.size)}
     out["camera_fps"] = cfg.camera_rate_hz
     OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(out, indent=2))
+    write_text(OUT, json.dumps(out, indent=2) + "\n")
     print(json.dumps(out, indent=2))
 
 

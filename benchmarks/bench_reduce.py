@@ -17,6 +17,7 @@ from threadpoolctl import threadpool_info, threadpool_limits
 
 import wingrom as wr
 from wingrom import study
+from wingrom.lti._files import write_text
 from wingrom.study import StudyConfig
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -113,11 +114,13 @@ def main() -> None:
                 f"  paired medians bt {paired['bt']:.2f} mflmr {paired['mflmr']:.2f}"
             )
     OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(
+    write_text(
+        OUT,
         json.dumps(
             {"machine": platform.processor() or platform.machine(), "blas": blas, "results": rows},
             indent=2,
         )
+        + "\n",
     )
     print(f"wrote {OUT}")
 

@@ -14,6 +14,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from wingrom import aero
+from wingrom.lti._files import write_text
 
 OUT = Path(__file__).resolve().parent / "results" / "wing.json"
 
@@ -38,7 +39,7 @@ def main() -> None:
         "flutter_speed": res.speed,
     }
     OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(out, indent=2))
+    write_text(OUT, json.dumps(out, indent=2) + "\n")
     print(json.dumps(out, indent=2))
 
 

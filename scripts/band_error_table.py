@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 import wingrom as wr
+from wingrom.lti._files import write_text
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data"  # the benchmark systems kept in the repository
@@ -66,7 +67,7 @@ def main() -> None:
             best = min(vals, key=vals.get) if vals else "-"
             lines.append(f"| {r} | " + " | ".join(cells_in + cells_out) + f" | {best} |")
             print(name, r, best, flush=True)
-    (ROOT / "docs" / "band_errors.md").write_text("\n".join(lines) + "\n")
+    write_text(ROOT / "docs" / "band_errors.md", "\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

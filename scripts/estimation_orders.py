@@ -14,6 +14,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from wingrom import estimation
+from wingrom.lti._files import write_text
 from wingrom.reduction import Balancer
 from wingrom.study import config, scenario
 
@@ -67,7 +68,7 @@ def main() -> None:
         "hurts (its D term couples the unknown force input into the pixels).",
         "",
     ]
-    Path("docs/estimation_orders.md").write_text("\n".join(lines), encoding="utf-8")
+    write_text(Path("docs/estimation_orders.md"), "\n".join(lines))
     print("\n".join(lines))
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from wingrom.lti._files import write_text
 from wingrom.report.render import _md_table
 from wingrom.report.tables import notes, paper_table, summary_table
 from wingrom.study import ModelResult, StudyResult, config, read_csv
@@ -92,7 +93,7 @@ def main(outdir: str = "out") -> None:
         *[f"- {x}" for x in notes(res)],
         "",
     ]
-    Path("docs/reproduction.md").write_text("\n".join(text), encoding="utf-8")
+    write_text(Path("docs/reproduction.md"), "\n".join(text))
     print("wrote docs/reproduction.md")
 
 

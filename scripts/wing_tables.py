@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from wingrom import aero
+from wingrom.lti._files import write_text
 from wingrom.report.figures import _subplots
 from wingrom.report.flutter import vg_figure
 
@@ -72,7 +73,7 @@ def main() -> None:
         "![poles](img/poles.png) ![sparsity](img/sparsity.png) ![V-g](img/vg.png)",
         "",
     ]
-    (ROOT / "docs" / "wing_numbers.md").write_text("\n".join(lines) + "\n")
+    write_text(ROOT / "docs" / "wing_numbers.md", "\n".join(lines) + "\n")
     print("\n".join(lines))
 
 
