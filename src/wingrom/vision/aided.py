@@ -343,6 +343,66 @@ def gate_threshold(probability: float) -> float:
     return float(chi2.ppf(probability, 2))
 
 
+def gated_update(
+    tracker: Tracker,
+    frame: np.ndarray,
+    predicted: np.ndarray,
+    S_inv: np.ndarray,
+    status: np.ndarray,
+    threshold: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One frame of aided tracking: search at the predictions, gate what is found.
+
+    Markers whose previous ``status`` is not ``ok`` are re-acquired at their prediction
+    (module docstring).
+
+    Parameters
+    ----------
+    tracker : Tracker
+        A started tracker.
+    frame : ndarray of uint8
+        The frame.
+    predicted : ndarray, shape (n, 2)
+        Predicted positions (the search centres), px.
+    S_inv : ndarray, shape (n, 2, 2)
+        Inverse innovation covariance per marker, 1/px^2.
+    status : ndarray of int8, shape (n,)
+        Status of the previous frame.
+    threshold : float
+        Gate on ``d^2`` (:func:`gate_threshold`).
+
+    Returns
+    -------
+    positions : ndarray, shape (n, 2)
+        Measured positions (NaN where lost).
+    status : ndarray of int8, shape (n,)
+        This frame's status per marker.
+    d2 : ndarray, shape (n,)
+        Mahalanobis distance squared (NaN where lost).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wingrom.vision.trackers import CentroidTracker
+    >>> f = np.full((40, 40), 30, np.uint8)
+    >>> f[18:23, 18:23] = 200
+    >>> t = CentroidTracker(12)
+    >>> t.start(f, [[20.0, 20.0]])
+    >>> p, st, d2 = gated_update(t, f, np.array([[21.0, 20.0]]), np.eye(2)[None], np.zeros(1),
+    ...                          gate_threshold(0.99))
+    >>> p.tolist(), STATUS[int(st[0])], round(float(d2[0]), 3)
+    ([[20.0, 20.0]], 'ok', 1.0)
+    """
+    n = predicted.shape[0]
+    p, found = tracker.update(frame, predicted, status != OK)
+    e = p - predicted
+    d2 = np.einsum("ni,nij,nj->n", e, S_inv, e)
+    new = np.full(n, LOST, np.int8)
+    new[found] = GATED
+    new[found & (d2 <= threshold)] = OK
+    return p, new, np.where(found, d2, np.nan)
+
+
 def track(
     frames: Iterable[Any],
     tracker: Tracker,
@@ -423,12 +483,8 @@ def track(
             break
         t0 = time.perf_counter()
         zp, S_inv = predictor.predict()
-        p, found = tracker.update(check_frame(frame, first.shape, f"frame {k}"), zp, status != OK)
-        e = p - zp
-        d2 = np.einsum("ni,nij,nj->n", e, S_inv, e)
-        status = np.full(n, LOST, np.int8)
-        status[found] = GATED
-        status[found & (d2 <= thr)] = OK
+        f = check_frame(frame, first.shape, f"frame {k}")
+        p, status, d2 = gated_update(tracker, f, zp, S_inv, status, thr)
         z = p.copy()
         z[status != OK] = np.nan
         states.append(np.asarray(predictor.update(z), float).copy())
@@ -436,7 +492,7 @@ def track(
         pos.append(p)
         stat.append(status)
         pred.append(zp)
-        d2s.append(np.where(found, d2, np.nan))
+        d2s.append(d2)
     return TrackResult(
         np.array(pos), np.array(stat), np.array(pred), np.array(states), np.array(d2s), busy
     )

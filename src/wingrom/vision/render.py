@@ -234,11 +234,8 @@ class Renderer:
         self.camera = camera
         self.appearance = appearance = appearance or Appearance()
         self.n_frames, self.n_markers = d.shape[0], base.shape[0]
-        pts = (base[None] + d).reshape(-1, 3)
-        self._centres = camera.project(pts).reshape(self.n_frames, self.n_markers, 2)
-        depth = (pts @ camera.R.T + camera.t)[:, 2].reshape(self.n_frames, self.n_markers)
-        f = float(np.sqrt(camera.K[0, 0] * camera.K[1, 1]))
-        self._radii = f * appearance.radius_m / depth
+        self._base = base
+        self._centres, self._radii = self._images(d)
         self.radius_px = self._radii.mean(axis=0)
         self._sub = self._sub_positions()
         self.truth = self._sub.mean(axis=0)  # (N, nm, 2): mean position over the exposure
@@ -263,6 +260,74 @@ class Renderer:
         if self._bank is not None and appearance.drift == 0:
             self._bank_u8 = np.stack([_quantise(b + appearance.background) for b in self._bank])
 
+    def _images(self, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Disc centres ``(N, nm, 2)`` and radii ``(N, nm)`` of displacements ``(N, nm, 3)``."""
+        cam, nf, nm = self.camera, d.shape[0], self.n_markers
+        pts = (self._base[None] + d).reshape(-1, 3)
+        centres = cam.project(pts).reshape(nf, nm, 2)
+        depth = (pts @ cam.R.T + cam.t)[:, 2].reshape(nf, nm)
+        f = float(np.sqrt(cam.K[0, 0] * cam.K[1, 1]))
+        return centres, f * self.appearance.radius_m / depth
+
+    def move(self, k: int, displacement: Any) -> None:
+        """Place the markers of frame ``k`` at ``base + displacement`` before drawing it.
+
+        For a closed loop, whose displacements are known only frame by frame: build the
+        renderer with zero displacements for the whole record, then ``move(k, d_k)`` and
+        :meth:`frame` ``(k)`` in increasing ``k`` (motion blur joins frame ``k`` to the
+        positions of frame ``k - 1``). ``truth`` and ``visible`` of frame ``k`` follow.
+
+        Parameters
+        ----------
+        k : int
+            Frame index, ``0 <= k < n_frames``.
+        displacement : array_like, shape (n_markers, 3)
+            Marker displacements of frame ``k``, m.
+
+        Raises
+        ------
+        WingromError
+            If ``k`` is out of range, the displacements are not finite, a marker goes
+            behind the camera or grows beyond the drawing window fixed at construction.
+        ShapeError
+            For a wrong shape of ``displacement``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from wingrom.estimation import Camera
+        >>> cam = Camera.looking_at((0, -1, 0), (0, 0, 0), focal_px=500, width=64, height=48)
+        >>> r = Renderer(cam, [[0.0, 0.0, 0.0]], np.zeros((2, 1, 3)), Appearance(radius_m=0.01))
+        >>> r.move(1, [[0.01, 0.0, 0.0]])
+        >>> r.truth[1, 0].round(3).tolist()
+        [37.0, 24.0]
+        """
+        if not 0 <= k < self.n_frames:
+            raise WingromError(f"k: frame index in [0, {self.n_frames}), got {k}")
+        _, d = _check_positions(self.camera, self._base, np.asarray(displacement)[None])
+        c, r = self._images(d)
+        if r.max() + 4.0 * self._sigma + 1.0 > self._half:
+            raise WingromError(
+                "displacement: a marker comes so close to the camera that its image outgrows "
+                "the drawing window; build the Renderer with displacements nearer the camera"
+            )
+        self._centres[k], self._radii[k] = c[0], r[0]
+        for j in (k, k + 1):  # frame k's exposure path and the next one's start
+            if j < self.n_frames:
+                self._sub[:, j] = self._sub_at(j)
+                self.truth[j] = self._sub[:, j].mean(axis=0)
+                self.visible[j] = self._visible_at(j)
+
+    def _sub_at(self, k: int) -> np.ndarray:
+        """Disc centres of frame ``k`` at the sub-exposure instants: ``(n_sub, nm, 2)``."""
+        n_sub = self._sub.shape[0]
+        c = self._centres[k]
+        if n_sub == 1:
+            return c[None]
+        prev = self._centres[max(k - 1, 0)]
+        s = 1.0 - self.appearance.exposure * (1.0 - np.linspace(0.0, 1.0, n_sub))
+        return np.stack([prev + si * (c - prev) for si in s])
+
     def _sub_positions(self) -> np.ndarray:
         """Disc centres at the sub-exposure instants: ``(n_sub, N, nm, 2)``."""
         c = self._centres
@@ -276,18 +341,22 @@ class Renderer:
 
     def _visibility(self) -> np.ndarray:
         """Whether each marker is wholly in the frame and clear of every occluder."""
-        c, r = self.truth, self._radii + 1.0
+        return np.array([self._visible_at(k) for k in range(self.n_frames)]).reshape(
+            self.n_frames, self.n_markers
+        )
+
+    def _visible_at(self, k: int) -> np.ndarray:
+        c, r = self.truth[k], self._radii[k] + 1.0
         cam = self.camera
-        vis = (c[..., 0] - r >= 0) & (c[..., 0] + r <= cam.width - 1)
-        vis &= (c[..., 1] - r >= 0) & (c[..., 1] + r <= cam.height - 1)
-        for k in range(self.n_frames):
-            for occ in self.appearance.occluders:
-                b = occ.box_at(k / cam.rate)
-                if b is None:
-                    continue
-                hit = (c[k, :, 0] + r[k] > b[0]) & (c[k, :, 0] - r[k] < b[2])
-                hit &= (c[k, :, 1] + r[k] > b[1]) & (c[k, :, 1] - r[k] < b[3])
-                vis[k] &= ~hit
+        vis = (c[:, 0] - r >= 0) & (c[:, 0] + r <= cam.width - 1)
+        vis &= (c[:, 1] - r >= 0) & (c[:, 1] + r <= cam.height - 1)
+        for occ in self.appearance.occluders:
+            b = occ.box_at(k / cam.rate)
+            if b is None:
+                continue
+            hit = (c[:, 0] + r > b[0]) & (c[:, 0] - r < b[2])
+            hit &= (c[:, 1] + r > b[1]) & (c[:, 1] - r < b[3])
+            vis &= ~hit
         return vis
 
     def gain(self, k: int) -> float:
