@@ -395,9 +395,21 @@ def _cmd_suppress(args: argparse.Namespace) -> int:
     from .suppression.run import SuppressionConfig, run
 
     scfg = SuppressionConfig.load(args.config)
+    if args.vision:
+        scfg = dataclasses.replace(scfg, vision=True)
+    vcfg = None
+    if scfg.vision:
+        from .study.vision_loop import vision_settings
+
+        vcfg = vision_settings(args.config)
     since = outdir.claim(args.out, force=args.force)
     try:
         res = run(scfg, args.out)
+        if vcfg is not None:
+            from .study.vision_loop import run_vision
+
+            _working(f"suppress: the loop fed by tracked pixels, {vcfg.vision_duration:g} s x 3")
+            res = run_vision(scfg, vcfg, res, args.out)
         write_suppression_report(res, args.out)
     finally:
         outdir.record(args.out, since)
@@ -519,6 +531,12 @@ def parser() -> argparse.ArgumentParser:
     sp = sub.add_parser("suppress", help="camera-fed LQG flutter suppression with flaps")
     sp.add_argument("--config", default=None, help="TOML file with a [suppression] table")
     sp.add_argument("--out", default="suppression", help="output folder")
+    sp.add_argument(
+        "--vision",
+        action="store_true",
+        help="also run the loop fed by pixels tracked in rendered frames ([suppression] "
+        "vision = true; renderer and tracker from the file's [vision] table)",
+    )
     sp.add_argument("--force", action="store_true", help=FORCE_HELP)
     sp.set_defaults(func=_cmd_suppress)
 

@@ -127,6 +127,78 @@ def margins_figure(res: SuppressionResult) -> Figure:
     return fig
 
 
+def vision_figure(res: SuppressionResult) -> Figure:
+    """The loop fed by tracked pixels against the ideal-pixel loop on the same gusts.
+
+    Parameters
+    ----------
+    res : SuppressionResult
+        With ``summary["vision"]`` (:func:`wingrom.study.vision_loop.run_vision`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Flap command and root bending at 1.1 x (with and without the occluder), root
+        bending below flutter, and the tracking error.
+
+    Examples
+    --------
+    >>> callable(vision_figure)
+    True
+    """
+    r, v = res.responses, res.summary["vision"]
+    below = next(k for k in v["cases"] if not k.startswith("1.1"))
+    fig, ax = _subplots(4, 1, sharex=True, figsize=(9.0, 10.0))
+    c11, occ, lo = r["vision_1.1"], r["vision_1.1_occluded"], r[f"vision_{below}"]
+    ax[0].plot(c11["t"], c11["command"], lw=0.7, color="0.4", label="ideal pixels")
+    ax[0].plot(c11["t"], c11["vision_command"], lw=0.7, label="tracked pixels")
+    ax[0].plot(occ["t"], occ["vision_command"], lw=0.7, ls=":", label="tracked, occluded")
+    ax[0].set_ylabel("flap command (rad)")
+    ax[0].set_title(f"Dryden turbulence, 1.1 x flutter speed ({v['tracker']} tracker)")
+    ax[1].plot(c11["t"], c11["root_bending"], lw=0.7, color="0.4", label="ideal pixels")
+    ax[1].plot(c11["t"], c11["vision_root_bending"], lw=0.7, label="tracked pixels")
+    ax[1].plot(occ["t"], occ["vision_root_bending"], lw=0.7, ls=":", label="tracked, occluded")
+    ax[1].set_ylabel("root bending, 1.1 x (N m)")
+    o = r.get(f"vision_{below}_open")
+    if o is not None:
+        ax[2].plot(o["t"], o["root_bending"], lw=0.7, color="0.75", label="open loop")
+    ax[2].plot(lo["t"], lo["root_bending"], lw=0.7, color="0.4", label="ideal pixels")
+    ax[2].plot(lo["t"], lo["vision_root_bending"], lw=0.7, label="tracked pixels")
+    ax[2].set_ylabel(f"root bending, {below} x (N m)")
+    for name, d in (("1.1", c11), ("1.1, occluded", occ), (below, lo)):
+        ax[3].plot(d["t"], np.nanmax(d["pixel_error"], axis=1), lw=0.6, label=f"{name} x")
+    ax[3].set_ylabel("largest tracking error (px)")
+    ax[3].set_xlabel("time (s)")
+    for a in ax:
+        a.legend(loc="upper right", fontsize=7)
+    return fig
+
+
+def _vision_rows(v: dict) -> list[tuple[str, str]]:
+    rows = []
+    for key, e in v["cases"].items():
+        txt = (
+            f"RMS root bending {e['vision_rms_root_bending']:.1f} N m (ideal pixels "
+            f"{e['ideal_rms_root_bending']:.1f}); max |beta| {e['vision_max_deflection']:.3f} "
+            f"rad, max |beta'| {e['vision_max_rate']:.2f} rad/s; tracking RMS "
+            f"{e['tracking']['rms_px']} px; "
+            + ("bounded" if e["bounded"] else "NOT bounded")
+            + (", within limits" if e["within_limits"] else ", OUTSIDE limits")
+        )
+        if "vision_reduction" in e:
+            txt += (
+                f"; RMS reduction -{100 * e['vision_reduction']:.1f} % (ideal "
+                f"-{100 * e['ideal_reduction']:.1f} %)"
+            )
+        if "occlusion" in e:
+            txt += (
+                f"; {e['occlusion']['markers_hidden']} markers hidden, re-acquired after "
+                f"{e['occlusion']['max_delay_frames']} frames"
+            )
+        rows.append((f"tracked pixels, {key} x ({e['controller']})", txt))
+    return rows
+
+
 def write_suppression_report(res: SuppressionResult, out: str | Path) -> Path:
     """Save the three figures and ``suppression.html`` (a table of the measured numbers).
 
@@ -153,6 +225,8 @@ def write_suppression_report(res: SuppressionResult, out: str | Path) -> Path:
         "suppression_responses": response_figure(res),
         "suppression_margins": margins_figure(res),
     }
+    if "vision" in res.summary:
+        figs["suppression_vision"] = vision_figure(res)
     for name, fig in figs.items():
         save_figure(fig, out, name)
     s = res.summary
@@ -179,6 +253,8 @@ def write_suppression_report(res: SuppressionResult, out: str | Path) -> Path:
         if "reduction" in e:
             txt += f" (open loop {e['open_rms_root_bending']:.1f}, -{100 * e['reduction']:.0f} %)"
         rows.append((f"Dryden at {key} x flutter ({e['controller']})", txt))
+    if "vision" in s:
+        rows += _vision_rows(s["vision"])
     body = "".join(f"<tr><td>{html.escape(a)}</td><td>{html.escape(b)}</td></tr>" for a, b in rows)
     imgs = "".join(f'<p><img src="{n}.png" alt="{n}"></p>' for n in figs)
     page = (

@@ -19,6 +19,9 @@ from ..lti.simulate import discretize
 from ..lti.system import StateSpace
 from .design import Controller
 
+#: ``measure(k, x, v, y_pred) -> y`` of :func:`gust_response`.
+Measure = Callable[[int, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+
 
 def closed_loop(plant: StateSpace, ctrl: Controller) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(A_cl, B_w, B_v)`` of the sampled loop (disturbance and pixel-noise inputs).
@@ -219,8 +222,13 @@ def gust_response(
     *,
     noise_px: float = 0.1,
     seed: int = 0,
+    measure: Measure | None = None,
 ) -> dict[str, np.ndarray]:
     """Time response of named plant outputs to a sampled gust, closed or open loop.
+
+    Frame ``k``: the command ``u_k`` from the controller state (frames up to ``k - 1``),
+    the outputs, the measurement ``y_k`` (ideal pixels plus Gaussian noise, or
+    ``measure``), the controller update with ``y_k``, the plant's step over the frame.
 
     Parameters
     ----------
@@ -236,6 +244,14 @@ def gust_response(
         Pixel-noise standard deviation fed to the controller.
     seed : int
         Seed of the pixel noise.
+    measure : callable, optional
+        ``measure(k, x, v, y_pred) -> y``: the controller's measurement of frame ``k``
+        from the plant state ``x``, its input ``v = [u_k; w_k]`` and the controller's
+        prediction ``y_pred``
+        (:meth:`~wingrom.suppression.Controller.predicted_measurement`; e.g. pixels
+        tracked in a rendered frame); NaN entries (lost markers) are missing
+        (:meth:`~wingrom.suppression.Controller.step`). Default: the plant's pixel
+        outputs plus ``noise_px`` Gaussian noise.
 
     Returns
     -------
@@ -266,9 +282,13 @@ def gust_response(
         u = np.zeros(nu) if ctrl is None else ctrl.feedback_sign * (ctrl.C @ xc)
         cmd[k] = u[0]
         out[k] = C @ x + Dw @ gust[k : k + 1] + Du @ u
-        if ctrl is not None:
+        if ctrl is not None and measure is None:
             y = plant.C[:p] @ x + plant.D[:p, nu:] @ gust[k : k + 1]
             xc = ctrl.A @ xc + ctrl.B @ (y + noise_px * rng.standard_normal(p))
+        elif ctrl is not None:
+            y_pred = ctrl.predicted_measurement(xc)
+            y = np.asarray(measure(k, x, np.concatenate([u, gust[k : k + 1]]), y_pred), float)
+            xc = ctrl.step(xc, y)
         x = Ad @ x + Bu @ u + Bw @ gust[k : k + 1]
     res = {o: out[:, j] for j, o in enumerate(outputs)}
     res["command"] = cmd

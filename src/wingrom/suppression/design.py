@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 import scipy.linalg as sla
 
-from ..errors import EstimationError, OrderError
+from ..errors import EstimationError, OrderError, WingromError
 from ..estimation.kalman import discrete_model
 from ..lti._checks import positive_float
 from ..lti.simulate import discretize
@@ -54,7 +54,8 @@ class Controller:
     plant : StateSpace
         The (reduced, continuous) plant it was designed for.
     meta : dict
-        Design data (airspeed, weights, gains' norms).
+        Design data (airspeed, weights; ``innovation_cov``, the covariance of the
+        measurement about its one-frame prediction ``H xc_k``, px^2).
 
     Examples
     --------
@@ -124,6 +125,96 @@ class Controller:
         1
         """
         return DELAY_FRAMES
+
+    def predicted_measurement(self, xc: np.ndarray) -> np.ndarray:
+        """The measurement the controller expects in the frame it is about to read.
+
+        The controller state is the Kalman predictor's ``x[k|k-1]``, so ``H xc_k`` (``H``
+        the pixel rows of the reduced plant) is the prediction of frame ``k``'s pixel
+        offsets; a measurement replaced by it carries no innovation, i.e. a lost marker
+        is skipped (the gain columns of the markers seen are used, not re-optimised).
+
+        Parameters
+        ----------
+        xc : ndarray, shape (n,)
+            Controller state.
+
+        Returns
+        -------
+        ndarray, shape (p,)
+            Predicted measurement (pixel offsets).
+
+        Raises
+        ------
+        WingromError
+            If the controller does not carry the plant it was designed for.
+
+        Examples
+        --------
+        >>> g = StateSpace([[0.5, 1.0], [0.0, -1.0]], [[0.0, 0.1], [1.0, 0.0]], [[1.0, 0.0]])
+        >>> k = lqg(g, 0.01)
+        >>> k.predicted_measurement(np.array([2.0, 3.0])).tolist()
+        [2.0]
+        """
+        if self.plant is None:
+            raise WingromError("ctrl: carries no design plant, so it cannot predict the pixels")
+        return self.plant.C[: self.B.shape[1]] @ xc
+
+    def step(self, xc: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Next controller state from this frame's measurement; NaN entries are missing.
+
+        With every entry present this is ``A xc + B y``. With some missing (a lost or
+        gated marker) the predictor's gain is re-solved for the rows present (steady
+        state of the Riccati equation with those rows of ``H`` and of the noise, cached
+        per pattern): ``xc+ = (Ad - Bu K) xc + L_S (y_S - H_S xc)``; none present gives
+        the pure prediction. Zeroing the missing rows' innovations instead keeps gains
+        tuned for all markers, and without the tip markers that estimator can diverge
+        on an unstable plant.
+
+        Parameters
+        ----------
+        xc : ndarray, shape (n,)
+            Controller state.
+        y : ndarray, shape (p,)
+            Measurement (pixel offsets), NaN where missing.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            The next state.
+
+        Raises
+        ------
+        WingromError
+            If entries are missing and the controller carries no design noise model.
+
+        Examples
+        --------
+        >>> g = StateSpace([[0.5, 1.0], [0.0, -1.0]], [[0.0, 0.1], [1.0, 0.0]],
+        ...                [[1.0, 0.0], [0.0, 1.0]])
+        >>> k = lqg(g, 0.01)
+        >>> x1 = k.step(np.zeros(2), np.array([1.0, np.nan]))
+        >>> bool(np.allclose(k.step(np.zeros(2), np.array([1.0, 0.0])), k.B[:, 0]))
+        True
+        """
+        y = np.asarray(y, float)
+        seen = np.isfinite(y)
+        if seen.all():
+            return self.A @ xc + self.B @ y
+        if self.plant is None or "process_cov" not in self.meta:
+            raise WingromError("ctrl: carries no design noise model to handle missing pixels")
+        H = self.plant.C[: self.B.shape[1]]
+        F = self.A + self.B @ H  # Ad - Bu K
+        if not seen.any():
+            return F @ xc
+        key = seen.tobytes()
+        gains = self.meta.setdefault("subset_gains", {})
+        if key not in gains:
+            Ad = discretize(self.plant, self.dt)[0]
+            Hs, Rs = H[seen], self.meta["noise_cov"][np.ix_(seen, seen)]
+            P = sla.solve_discrete_are(Ad.T, Hs.T, self.meta["process_cov"], Rs)
+            gains[key] = Ad @ P @ Hs.T @ np.linalg.inv(Hs @ P @ Hs.T + Rs)
+        return F @ xc + gains[key] @ (y[seen] - H[seen] @ xc)
 
     def arrays(self) -> dict[str, Any]:
         """``A, B, C, D, dt`` and the signal names, as saved to ``controller.npz``.
@@ -274,7 +365,8 @@ def lqg(
     Qw = Qw + float(recovery) * Bu @ Bu.T
     Qw = Qw + 1e-12 * np.trace(Qw) / plant.n * np.eye(plant.n)  # detectability of weak modes
     P = sla.solve_discrete_are(Ad.T, H.T, Qw, Rv)
-    L = Ad @ P @ H.T @ np.linalg.inv(H @ P @ H.T + Rv)
+    S = H @ P @ H.T + Rv
+    L = Ad @ P @ H.T @ np.linalg.inv(S)
     Ac = Ad - Bu @ K - L @ H
     return Controller(
         Ac,
@@ -290,5 +382,8 @@ def lqg(
             effort_weight=effort_weight,
             noise_px=noise_px,
             V=plant.meta.get("V"),
+            innovation_cov=S,
+            process_cov=Qw,
+            noise_cov=Rv,
         ),
     )

@@ -26,7 +26,11 @@ def camera_plant(
     The frozen vertical gust field reaches every section at once (the sum of the
     per-section gust columns). Outputs: ``u_k, v_k`` of the leading- and trailing-edge
     markers of ``marker_nodes`` (1-based), then ``keep``, then each flap's deflection
-    and rate.
+    and rate. The pixel outputs are offsets from ``meta["z0"]``, the pixels of the
+    undeformed markers; ``meta["marker_base"]`` (their world positions, ``(nm, 3)``) and
+    ``meta["marker_C"]``, ``meta["marker_D"]`` (their world displacements
+    ``d = C x + D [commands; gust]``, three rows per marker) let a renderer draw the
+    frames the camera sees.
 
     Parameters
     ----------
@@ -66,10 +70,14 @@ def camera_plant(
     )
     _, P = wing.markers()
     base = np.array([P[2 * (k - 1) + e] for k in marker_nodes for e in (0, 1)])
-    cam, _ = camera_model(sys, camera, base, marker_outputs, keep=(*keep, *flap_out))
+    cam, z0 = camera_model(sys, camera, base, marker_outputs, keep=(*keep, *flap_out))
     nf = len(wing.flaps)
-    B = np.hstack([cam.B[:, :nf], cam.B[:, nf:].sum(axis=1, keepdims=True)])
-    D = np.hstack([cam.D[:, :nf], cam.D[:, nf:].sum(axis=1, keepdims=True)])
+
+    def _one_gust(M: np.ndarray) -> np.ndarray:
+        return np.hstack([M[:, :nf], M[:, nf:].sum(axis=1, keepdims=True)])
+
+    B, D = _one_gust(cam.B), _one_gust(cam.D)
+    rows = [sys.output_names.index(o) for o in marker_outputs]
     out = StateSpace(
         cam.A,
         B,
@@ -79,5 +87,13 @@ def camera_plant(
         input_names=[*cam.input_names[:nf], "gust"],
         output_names=cam.output_names,
     )
-    out.meta.update(sys.meta, n_pixels=2 * len(base), V=float(V))
+    out.meta.update(
+        sys.meta,
+        n_pixels=2 * len(base),
+        V=float(V),
+        z0=z0,
+        marker_base=base,
+        marker_C=sys.C[rows],
+        marker_D=_one_gust(sys.D[rows]),
+    )
     return out

@@ -73,6 +73,18 @@ class SuppressionConfig:
         Modal structural damping.
     order_study : tuple of int
         ROM orders compared with the full-order LQG (empty: skip).
+    vision : bool
+        Also run the loop fed by pixels tracked in rendered frames
+        (:mod:`wingrom.study.vision_loop`; ``wingrom suppress --vision``); the renderer
+        and tracker take the ``[vision]`` table of the same file.
+    vision_gate_px : float
+        Linear-camera-model error (px) added to the tracking gate's covariance.
+    vision_gust_sigma : float
+        Dryden intensity (m/s) of the vision-fed runs. Smaller than ``gust_sigma``: at
+        1 m/s and 1.1 x the tip heaves by some 0.37 m (a fifth of the camera distance)
+        and the perspective projection departs from the linearised camera the
+        controller was designed on so far that the loop diverges even on exactly
+        projected pixels (docs/suppression.md).
 
     Examples
     --------
@@ -103,6 +115,9 @@ class SuppressionConfig:
     duration: float = 10.0
     zeta: float = 0.02
     order_study: tuple[int, ...] = (6, 8, 10, 12, 16, 20, 30)
+    vision: bool = False
+    vision_gate_px: float = 2.0
+    vision_gust_sigma: float = 0.1
 
     @classmethod
     def load(cls, path: str | Path | None) -> SuppressionConfig:

@@ -287,8 +287,8 @@ class Renderer:
         Raises
         ------
         WingromError
-            If ``k`` is out of range, the displacements are not finite, a marker goes
-            behind the camera or grows beyond the drawing window fixed at construction.
+            If ``k`` is out of range, the displacements are not finite or a marker goes
+            behind the camera.
         ShapeError
             For a wrong shape of ``displacement``.
 
@@ -306,11 +306,7 @@ class Renderer:
             raise WingromError(f"k: frame index in [0, {self.n_frames}), got {k}")
         _, d = _check_positions(self.camera, self._base, np.asarray(displacement)[None])
         c, r = self._images(d)
-        if r.max() + 4.0 * self._sigma + 1.0 > self._half:
-            raise WingromError(
-                "displacement: a marker comes so close to the camera that its image outgrows "
-                "the drawing window; build the Renderer with displacements nearer the camera"
-            )
+        self._half = max(self._half, int(np.ceil(r.max() + 4.0 * self._sigma + 1.0)))
         self._centres[k], self._radii[k] = c[0], r[0]
         for j in (k, k + 1):  # frame k's exposure path and the next one's start
             if j < self.n_frames:

@@ -1,0 +1,452 @@
+"""The flutter-suppression loop fed by tracked pixels (``wingrom suppress --vision``).
+
+At every camera frame the FULL-order plant's state is drawn into a grey frame
+(:class:`~wingrom.vision.render.Renderer`: the markers' true, nonlinear projection through
+the pinhole camera, with sensor noise, blur and occluders of the ``[vision]`` settings),
+the tracker measures the marker pixels in the image with its search windows placed and
+gated by the controller's own Kalman prediction (:func:`~wingrom.vision.aided.gated_update`),
+and those tracked pixels - not the projected ones - are what the discrete controller reads
+(:func:`~wingrom.suppression.analysis.gust_response` with a ``measure``; one frame of
+delay as in the design). A marker that is lost or gated carries no innovation that
+frame (:meth:`~wingrom.suppression.Controller.predicted_measurement`). The same gust
+drives the ideal-pixel loop of :mod:`wingrom.suppression.analysis` in the same run, as
+the reference.
+
+The controller's state is the predictor ``x[k|k-1]`` of the reduced model, so
+``z0 + H xc_k`` is where each marker should be in frame ``k``, and the innovation
+covariance of the design (``ctrl.meta["innovation_cov"]``) is the gate's.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..aero import gust
+from ..errors import ConfigError, WingromError
+from ..estimation.camera import Camera, default_camera
+from ..lti import _files
+from ..lti._checks import positive_float
+from ..lti.system import StateSpace
+from ..suppression.analysis import gust_response
+from ..suppression.design import Controller
+from ..suppression.plant import camera_plant
+from ..suppression.run import SuppressionConfig, SuppressionResult
+from ..vision import aided
+from ..vision.render import Appearance, Renderer
+from ..vision.trackers import detect_markers, make_tracker
+from . import config as study_config
+from .config import StudyConfig
+from .tracking import appearance, occluder, pixel_errors, reacquisition
+
+NAMES = ("root_bending", "tip_heave", "flap_deflection", "flap_rate")
+
+
+class RenderedPixels:
+    """The vision chain as the controller's measurement: render, track, gate, frame by frame.
+
+    Call it as ``measure(k, x, v, y_pred)`` (see
+    :func:`~wingrom.suppression.analysis.gust_response`); it returns the tracked pixel
+    offsets from ``plant.meta["z0"]`` (NaN for markers not ``ok``) and records what it
+    saw (:meth:`result`).
+
+    Parameters
+    ----------
+    plant : StateSpace
+        FULL-order plant of :func:`~wingrom.suppression.plant.camera_plant`.
+    ctrl : Controller
+        The controller reading the pixels (its prediction places the search windows).
+    camera : Camera
+        The camera of the plant's pixel outputs.
+    look : Appearance
+        Markers, noise, blur and occluders.
+    n_frames : int
+        Frames of the record.
+    tracker : str
+        One of :data:`~wingrom.vision.trackers.TRACKERS`.
+    window : int
+        Search window, px.
+    min_contrast : float
+        Smallest marker contrast, grey levels.
+    gate_probability : float
+        Mahalanobis gate (:func:`~wingrom.vision.aided.gate_threshold`).
+    gate_px : float
+        Pixel error of the linear camera model added to the gate's covariance (per
+        axis, px): the controller's model is linearised at the undeformed markers,
+        and at tens of pixels of motion the true projection departs from it by about
+        a pixel, which a gate on the design's 0.1 px noise alone would reject.
+    seed : int
+        Seed of the sensor noise.
+
+    Raises
+    ------
+    WingromError
+        If the controller carries no innovation covariance, or for bad tracker settings.
+
+    Examples
+    --------
+    >>> callable(RenderedPixels.__call__)
+    True
+    """
+
+    def __init__(
+        self,
+        plant: StateSpace,
+        ctrl: Controller,
+        camera: Camera,
+        look: Appearance,
+        n_frames: int,
+        *,
+        tracker: str = "centroid",
+        window: int = 24,
+        min_contrast: float = 20.0,
+        gate_probability: float = 0.9999,
+        gate_px: float = 2.0,
+        seed: int = 0,
+    ) -> None:
+        meta = plant.meta
+        self.z0 = np.asarray(meta["z0"], float).reshape(-1, 2)
+        self.Cm, self.Dm = meta["marker_C"], meta["marker_D"]
+        nm = self.z0.shape[0]
+        self.renderer = Renderer(
+            camera, meta["marker_base"], np.zeros((n_frames, nm, 3)), look, seed=seed
+        )
+        S = ctrl.meta.get("innovation_cov")
+        if S is None:
+            raise WingromError(
+                "ctrl: has no innovation_cov; design it with wingrom.suppression.lqg"
+            )
+        blocks = np.stack([S[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] for i in range(nm)])
+        self.S_inv = np.linalg.inv(blocks + positive_float(gate_px, "gate_px") ** 2 * np.eye(2))
+        self.threshold = aided.gate_threshold(gate_probability)
+        self.tracker = make_tracker(tracker, window, min_contrast)
+        self.min_contrast = min_contrast
+        self.status = np.zeros(nm, np.int8)
+        shape = (n_frames, nm)
+        self.positions = np.full((*shape, 2), np.nan)
+        self.predicted = np.full((*shape, 2), np.nan)
+        self.statuses = np.full(shape, aided.LOST, np.int8)
+        self.d2 = np.full(shape, np.nan)
+
+    def __call__(self, k: int, x: np.ndarray, v: np.ndarray, y_pred: np.ndarray) -> np.ndarray:
+        """Pixel offsets tracked in frame ``k`` drawn from the plant's state.
+
+        Parameters
+        ----------
+        k : int
+            Frame index (frames come in order from 0).
+        x : ndarray
+            Plant state.
+        v : ndarray
+            Plant input ``[commands; gust]`` of the frame.
+        y_pred : ndarray
+            The controller's predicted pixel offsets.
+
+        Returns
+        -------
+        ndarray, shape (2 n_markers,)
+            Tracked offsets, NaN where the marker is not ``ok``.
+
+        Examples
+        --------
+        >>> callable(RenderedPixels.__call__)
+        True
+        """
+        r = self.renderer
+        r.move(k, (self.Cm @ x + self.Dm @ v).reshape(-1, 3))
+        frame = r.frame(k)
+        zp = self.z0 + y_pred.reshape(-1, 2)
+        if k == 0:
+            p = detect_markers(frame, zp, min_contrast=self.min_contrast)
+            self.tracker.start(frame, p)
+            self.status[:], d2 = aided.OK, np.zeros(len(p))
+        else:
+            p, self.status, d2 = aided.gated_update(
+                self.tracker, frame, zp, self.S_inv, self.status, self.threshold
+            )
+        self.positions[k], self.predicted[k] = p, zp
+        self.statuses[k], self.d2[k] = self.status, d2
+        z = p.copy()
+        z[self.status != aided.OK] = np.nan
+        return (z - self.z0).reshape(-1)
+
+    def result(self) -> aided.TrackResult:
+        """What the tracker measured, as a :class:`~wingrom.vision.aided.TrackResult`.
+
+        Returns
+        -------
+        TrackResult
+            Positions, statuses, predictions and gate distances per frame (``states``
+            empty: the controller holds the state).
+
+        Examples
+        --------
+        >>> callable(RenderedPixels.result)
+        True
+        """
+        n = self.statuses.shape[0]
+        return aided.TrackResult(
+            self.positions, self.statuses, self.predicted, np.zeros((n, 0)), self.d2
+        )
+
+
+def vision_response(
+    plant: StateSpace,
+    ctrl: Controller,
+    w: np.ndarray,
+    camera: Camera,
+    look: Appearance,
+    *,
+    outputs: tuple[str, ...] = NAMES,
+    **tracking: Any,
+) -> tuple[dict[str, np.ndarray], RenderedPixels]:
+    """Gust response of the loop fed by tracked pixels.
+
+    Parameters
+    ----------
+    plant : StateSpace
+        FULL-order plant (:func:`~wingrom.suppression.plant.camera_plant`).
+    ctrl : Controller
+        The controller.
+    w : ndarray, shape (N,)
+        Gust per frame, m/s.
+    camera : Camera
+        The plant's camera.
+    look : Appearance
+        The scene.
+    outputs : tuple of str
+        Plant outputs to return.
+    **tracking
+        ``tracker``, ``window``, ``min_contrast``, ``gate_probability``, ``seed`` of
+        :class:`RenderedPixels`.
+
+    Returns
+    -------
+    response : dict
+        As :func:`~wingrom.suppression.analysis.gust_response`.
+    pixels : RenderedPixels
+        The renderer's truth and visibility and the tracker's record.
+
+    Examples
+    --------
+    >>> callable(vision_response)
+    True
+    """
+    pix = RenderedPixels(plant, ctrl, camera, look, w.size, **tracking)
+    return gust_response(plant, ctrl, w, list(outputs), measure=pix), pix
+
+
+def projected_response(
+    plant: StateSpace, ctrl: Controller, w: np.ndarray, camera: Camera
+) -> np.ndarray | None:
+    """Root bending of the loop fed by the markers' exact (nonlinear) projections.
+
+    No image and no tracker: what the loop does with perfect tracking, which separates
+    the perspective camera's departure from its linearisation from the tracking error.
+
+    Parameters
+    ----------
+    plant : StateSpace
+        FULL-order plant (:func:`~wingrom.suppression.plant.camera_plant`).
+    ctrl : Controller
+        The controller.
+    w : ndarray, shape (N,)
+        Gust per frame, m/s.
+    camera : Camera
+        The plant's camera.
+
+    Returns
+    -------
+    ndarray or None
+        Root bending per frame, or ``None`` when the loop diverged (a marker reached
+        the camera's plane).
+
+    Examples
+    --------
+    >>> callable(projected_response)
+    True
+    """
+    m = plant.meta
+
+    def _exact(k: int, x: np.ndarray, v: np.ndarray, y_pred: np.ndarray) -> np.ndarray:
+        d = (m["marker_C"] @ x + m["marker_D"] @ v).reshape(-1, 3)
+        return camera.project(m["marker_base"] + d).reshape(-1) - m["z0"]
+
+    try:
+        return gust_response(plant, ctrl, w, ["root_bending"], measure=_exact)["root_bending"]
+    except WingromError:
+        return None
+
+
+def vision_settings(path: str | Path | None) -> StudyConfig:
+    """The ``[vision]`` table of a suppress config (the study's keys and defaults).
+
+    Parameters
+    ----------
+    path : str or Path or None
+        The TOML file; ``None`` gives the defaults.
+
+    Returns
+    -------
+    StudyConfig
+        Settings whose ``[vision]`` keys come from the file.
+
+    Raises
+    ------
+    ConfigError
+        For an unreadable file or a bad ``[vision]`` key.
+
+    Examples
+    --------
+    >>> vision_settings(None).noise_grey
+    2.0
+    """
+    if path is None:
+        return StudyConfig()
+    try:
+        data = tomllib.loads(Path(path).read_text())
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise ConfigError(f"--config: {path}: cannot be read ({exc})") from exc
+    return study_config.from_dict({"vision": data.get("vision", {})}, f"--config {path}")
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(x**2)))
+
+
+def _case(
+    ideal: dict[str, np.ndarray], vis: dict[str, np.ndarray], pix: RenderedPixels, limits: dict
+) -> dict[str, Any]:
+    """Numbers of one vision-fed run against the ideal-pixel run on the same gust."""
+    res, r = pix.result(), pix.renderer
+    N = vis["root_bending"].size
+    half = N // 2
+    rb = vis["root_bending"]
+    entry = dict(
+        vision_rms_root_bending=_rms(rb),
+        ideal_rms_root_bending=_rms(ideal["root_bending"]),
+        vision_max_deflection=float(np.max(np.abs(vis["flap_deflection"]))),
+        vision_max_rate=float(np.max(np.abs(vis["flap_rate"]))),
+        ideal_max_deflection=float(np.max(np.abs(ideal["flap_deflection"]))),
+        ideal_max_rate=float(np.max(np.abs(ideal["flap_rate"]))),
+        # growth: a fluttering loop's second half is far larger than its first
+        growth_second_over_first_half=_rms(rb[half:]) / _rms(rb[:half]),
+        rms_command_difference=_rms(vis["command"] - ideal["command"]),
+        rms_ideal_command=_rms(ideal["command"]),
+        tracking=pixel_errors(res, r.truth, r.visible),
+        marker_frames_not_ok=int((res.status != aided.OK).sum()),
+    )
+    entry["within_limits"] = bool(
+        entry["vision_max_deflection"] <= limits["max_deflection"]
+        and entry["vision_max_rate"] <= limits["max_rate"]
+    )
+    entry["bounded"] = bool(np.all(np.isfinite(rb)) and entry["growth_second_over_first_half"] < 2)
+    return entry
+
+
+def run_vision(
+    cfg: SuppressionConfig,
+    vcfg: StudyConfig,
+    res: SuppressionResult,
+    out: str | Path,
+) -> SuppressionResult:
+    """Run the vision-fed loop beside the ideal-pixel one; add it to ``suppression.json``.
+
+    Three Dryden records of ``vcfg.vision_duration`` seconds at the camera's frame rate
+    (the same gust for both loops of a case): the gust-alleviation controller at
+    ``cfg.alleviation_factor`` x the open-loop flutter speed (with the open loop, for the
+    RMS reduction), the flutter controller at 1.1 x, and the flutter controller at 1.1 x
+    with the ``[vision]`` occluder hiding the tip-side markers (the aided tracker must
+    re-acquire them). Tracker: the first of ``vcfg.trackers``.
+
+    Parameters
+    ----------
+    cfg : SuppressionConfig
+        The suppress settings (the wing, camera, noise, gust).
+    vcfg : StudyConfig
+        The ``[vision]`` settings (:func:`vision_settings`).
+    res : SuppressionResult
+        From :func:`wingrom.suppression.run.run` with the same ``cfg``.
+    out : str or Path
+        The folder ``run`` wrote; ``suppression.json`` is rewritten with ``"vision"``.
+
+    Returns
+    -------
+    SuppressionResult
+        ``res`` with ``summary["vision"]`` and the ``vision_*`` responses.
+
+    Examples
+    --------
+    >>> callable(run_vision)
+    True
+    """
+    s = dict(res.summary)
+    vf = s["open_loop_flutter_speed"]
+    wing = cfg.wing()
+    camera = default_camera(wing, rate=cfg.frame_rate)
+    limits = s["limits"]
+    kw = dict(
+        tracker=vcfg.trackers[0],
+        window=vcfg.window_px,
+        min_contrast=vcfg.min_contrast,
+        gate_probability=vcfg.gate_probability,
+        gate_px=cfg.vision_gate_px,
+    )
+    responses = dict(res.responses)
+    cases: dict[str, Any] = {}
+    for name, factor, ctrl, occluded in (
+        (f"{cfg.alleviation_factor:g}", cfg.alleviation_factor, res.alleviation, False),
+        ("1.1", 1.1, res.controller, False),
+        ("1.1_occluded", 1.1, res.controller, True),
+    ):
+        V = factor * vf
+        plant = camera_plant(wing, V, camera, cfg.marker_nodes, zeta=cfg.zeta)
+        t, w = gust.dryden(
+            V, vcfg.vision_duration, cfg.frame_rate, sigma=cfg.vision_gust_sigma, L=cfg.gust_length
+        )
+        base = plant.meta["marker_base"]
+        look = appearance(vcfg, occluder(vcfg, camera, base) if occluded else ())
+        ideal = gust_response(plant, ctrl, w[:, 0], list(NAMES), noise_px=cfg.noise_px)
+        vis, pix = vision_response(plant, ctrl, w[:, 0], camera, look, **kw)
+        entry = dict(V=V, controller="alleviation" if ctrl is res.alleviation else "flutter")
+        entry.update(_case(ideal, vis, pix, limits))
+        if not occluded:
+            proj = projected_response(plant, ctrl, w[:, 0], camera)
+            entry["projected_rms_root_bending"] = None if proj is None else _rms(proj)
+        if factor < 1:
+            ol = gust_response(plant, None, w[:, 0], ["root_bending"])
+            entry["open_rms_root_bending"] = _rms(ol["root_bending"])
+            for k in ("vision", "ideal"):
+                entry[f"{k}_reduction"] = 1 - entry[f"{k}_rms_root_bending"] / _rms(
+                    ol["root_bending"]
+                )
+            responses[f"vision_{name}_open"] = dict(t=t, **ol)
+        if occluded:
+            entry["occlusion"] = dict(
+                start=vcfg.occlusion_start,
+                duration=vcfg.occlusion_duration,
+                **reacquisition(pix.result(), pix.renderer.visible),
+            )
+        err = np.linalg.norm(pix.positions - pix.renderer.truth, axis=2)
+        responses[f"vision_{name}"] = dict(
+            t=t, **{f"vision_{k}": v for k, v in vis.items()}, **ideal, pixel_error=err
+        )
+        cases[name] = entry
+    s["vision"] = dict(
+        tracker=kw["tracker"],
+        duration=vcfg.vision_duration,
+        gust_sigma=cfg.vision_gust_sigma,
+        gate_px=cfg.vision_gate_px,
+        appearance={
+            k: getattr(vcfg, k)
+            for k in ("marker_radius_mm", "noise_grey", "psf_px", "exposure", "drift")
+        },
+        cases=cases,
+    )
+    _files.write_text(Path(out) / "suppression.json", json.dumps(s, indent=2, default=float))
+    return dataclasses.replace(res, summary=s, responses=responses)
