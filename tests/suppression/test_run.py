@@ -1,4 +1,4 @@
-"""`wingrom suppress` end to end (short gusts, no order study): files and their contract."""
+"""`wingrom suppress --vision` end to end (short gusts, no order study): files and their contract."""
 
 import json
 
@@ -9,9 +9,12 @@ from wingrom.cli import main
 
 def test_suppress_writes_a_checkable_loop(tmp_path):
     cfg = tmp_path / "s.toml"
-    cfg.write_text("[suppression]\nduration = 1.0\norder_study = []\n")
+    cfg.write_text(
+        "[suppression]\nduration = 1.0\norder_study = []\n"
+        "[vision]\nvision_duration = 0.4\nocclusion_start = 0.1\nocclusion_duration = 0.05\n"
+    )
     out = tmp_path / "out"
-    assert main(["suppress", "--config", str(cfg), "--out", str(out)]) == 0
+    assert main(["suppress", "--vision", "--config", str(cfg), "--out", str(out)]) == 0
     s = json.loads((out / "suppression.json").read_text())
     vf = s["open_loop_flutter_speed"]
     assert s["feedback_sign"] == 1 and s["delay_frames"] == 1
@@ -30,3 +33,12 @@ def test_suppress_writes_a_checkable_loop(tmp_path):
     Acl = np.block([[Ad, int(k["feedback_sign"]) * Bu @ k["C"]], [k["B"] @ p["C"][:q], k["A"]]])
     assert np.max(np.abs(np.linalg.eigvals(Acl))) < 1
     assert (out / "suppression.html").is_file() and (out / "suppression_root_locus.png").is_file()
+    # --vision: the loop fed by tracked pixels, beside the ideal-pixel one
+    v = s["vision"]
+    assert set(v["cases"]) == {"0.8", "1.1", "1.1_occluded"}
+    for e in v["cases"].values():
+        assert e["bounded"] and e["within_limits"]
+        assert e["tracking"]["rms_px"] < 0.1
+    assert v["cases"]["1.1_occluded"]["occlusion"]["markers_hidden"] == 2
+    assert (out / "suppression_vision.png").is_file()
+    assert "tracked pixels" in (out / "suppression.html").read_text()

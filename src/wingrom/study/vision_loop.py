@@ -345,7 +345,10 @@ def _case(
         entry["vision_max_deflection"] <= limits["max_deflection"]
         and entry["vision_max_rate"] <= limits["max_rate"]
     )
-    entry["bounded"] = bool(np.all(np.isfinite(rb)) and entry["growth_second_over_first_half"] < 2)
+    # bounded: no growth beyond the ideal-pixel loop's response to the same gust
+    entry["bounded"] = bool(
+        np.all(np.isfinite(rb)) and np.max(np.abs(rb)) < 1.5 * np.max(np.abs(ideal["root_bending"]))
+    )
     return entry
 
 
