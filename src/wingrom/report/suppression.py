@@ -150,23 +150,25 @@ def vision_figure(res: SuppressionResult) -> Figure:
     below = next(k for k in v["cases"] if not k.startswith("1.1"))
     fig, ax = _subplots(4, 1, sharex=True, figsize=(9.0, 10.0))
     c11, occ, lo = r["vision_1.1"], r["vision_1.1_occluded"], r[f"vision_{below}"]
-    ax[0].plot(c11["t"], c11["command"], lw=0.7, color="0.4", label="ideal pixels")
+    ax[0].plot(c11["t"], c11["command"], lw=0.7, color="0.4", label="ideal pixels (noise-free)")
     ax[0].plot(c11["t"], c11["vision_command"], lw=0.7, label="tracked pixels")
     ax[0].plot(occ["t"], occ["vision_command"], lw=0.7, ls=":", label="tracked, occluded")
     ax[0].set_ylabel("flap command (rad)")
     ax[0].set_title(f"Dryden turbulence, 1.1 x flutter speed ({v['tracker']} tracker)")
-    ax[1].plot(c11["t"], c11["root_bending"], lw=0.7, color="0.4", label="ideal pixels")
+    ax[1].plot(
+        c11["t"], c11["root_bending"], lw=0.7, color="0.4", label="ideal pixels (noise-free)"
+    )
     ax[1].plot(c11["t"], c11["vision_root_bending"], lw=0.7, label="tracked pixels")
     ax[1].plot(occ["t"], occ["vision_root_bending"], lw=0.7, ls=":", label="tracked, occluded")
     ax[1].set_ylabel("root bending, 1.1 x (N m)")
     o = r.get(f"vision_{below}_open")
     if o is not None:
         ax[2].plot(o["t"], o["root_bending"], lw=0.7, color="0.75", label="open loop")
-    ax[2].plot(lo["t"], lo["root_bending"], lw=0.7, color="0.4", label="ideal pixels")
+    ax[2].plot(lo["t"], lo["root_bending"], lw=0.7, color="0.4", label="ideal pixels (noise-free)")
     ax[2].plot(lo["t"], lo["vision_root_bending"], lw=0.7, label="tracked pixels")
     ax[2].set_ylabel(f"root bending, {below} x (N m)")
-    for name, d in (("1.1", c11), ("1.1, occluded", occ), (below, lo)):
-        ax[3].plot(d["t"], np.nanmax(d["pixel_error"], axis=1), lw=0.6, label=f"{name} x")
+    for name, d in (("1.1 x", c11), ("1.1 x, occluded", occ), (f"{below} x", lo)):
+        ax[3].plot(d["t"], np.fmax.reduce(d["pixel_error"], axis=1), lw=0.6, label=name)
     ax[3].set_ylabel("largest tracking error (px)")
     ax[3].set_xlabel("time (s)")
     for a in ax:
@@ -178,8 +180,8 @@ def _vision_rows(v: dict) -> list[tuple[str, str]]:
     rows = []
     for key, e in v["cases"].items():
         txt = (
-            f"RMS root bending {e['vision_rms_root_bending']:.1f} N m (ideal pixels "
-            f"{e['ideal_rms_root_bending']:.1f}); max |beta| {e['vision_max_deflection']:.3f} "
+            f"RMS root bending {e['vision_rms_root_bending']:.2f} N m (ideal pixels "
+            f"{e['ideal_rms_root_bending']:.2f}); max |beta| {e['vision_max_deflection']:.3f} "
             f"rad, max |beta'| {e['vision_max_rate']:.2f} rad/s; tracking RMS "
             f"{e['tracking']['rms_px']} px; "
             + ("bounded" if e["bounded"] else "NOT bounded")

@@ -9,8 +9,10 @@ and those tracked pixels - not the projected ones - are what the discrete contro
 (:func:`~wingrom.suppression.analysis.gust_response` with a ``measure``; one frame of
 delay as in the design). A marker that is lost or gated carries no innovation that
 frame (:meth:`~wingrom.suppression.Controller.predicted_measurement`). The same gust
-drives the ideal-pixel loop of :mod:`wingrom.suppression.analysis` in the same run, as
-the reference.
+drives, in the same run, the reference loops: the ideal-pixel loop of
+:mod:`wingrom.suppression.analysis` (linearised camera) noise-free (``ideal_*``) and with
+the design's Gaussian pixel noise (``ideal_noisy``), and the loop fed by the markers'
+exact projections without image or tracker (``projected_*``).
 
 The controller's state is the predictor ``x[k|k-1]`` of the reduced model, so
 ``z0 + H xc_k`` is where each marker should be in frame ``k``, and the innovation
@@ -414,10 +416,17 @@ def run_vision(
         )
         base = plant.meta["marker_base"]
         look = appearance(vcfg, occluder(vcfg, camera, base) if occluded else ())
-        ideal = gust_response(plant, ctrl, w[:, 0], list(NAMES), noise_px=cfg.noise_px)
+        ideal = gust_response(plant, ctrl, w[:, 0], list(NAMES), noise_px=0.0)
         vis, pix = vision_response(plant, ctrl, w[:, 0], camera, look, **kw)
         entry = dict(V=V, controller="alleviation" if ctrl is res.alleviation else "flutter")
         entry.update(_case(ideal, vis, pix, limits))
+        noisy = gust_response(plant, ctrl, w[:, 0], list(NAMES), noise_px=cfg.noise_px)
+        entry["ideal_noisy"] = dict(
+            noise_px=cfg.noise_px,
+            rms_root_bending=_rms(noisy["root_bending"]),
+            max_deflection=float(np.max(np.abs(noisy["flap_deflection"]))),
+            max_rate=float(np.max(np.abs(noisy["flap_rate"]))),
+        )
         if not occluded:
             proj = projected_response(plant, ctrl, w[:, 0], camera)
             entry["projected_rms_root_bending"] = None if proj is None else _rms(proj)

@@ -1,0 +1,112 @@
+"""How hard a gust the camera-fed loop takes before the perspective camera breaks it.
+
+The controllers of ``wingrom suppress`` are designed on the camera linearised at the
+undeformed markers. For each Dryden intensity this runs, on the same gust record (10 s,
+seed 0), the loop fed by the linearised pixels (noise-free) and the loop fed by the
+markers' exact perspective projections (no image, no tracker:
+as ``wingrom.study.vision_loop.projected_response``), at 0.8 x (gust-alleviation design)
+and 1.1 x (flutter design) the open-loop flutter speed, and prints the largest tip heave
+of the linear loop, the largest departure of the exact from the linearised pixels along
+the exact loop's path, and whether the exactly projected loop stayed bounded (within
+1.5 x the linear loop's largest root bending) -> docs/suppression.md.
+
+    python scripts/vision_loop_gust.py
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from wingrom.aero import gust
+from wingrom.aero.flutter import flutter
+from wingrom.errors import WingromError
+from wingrom.estimation.camera import default_camera
+from wingrom.reduction.api import reduce
+from wingrom.suppression import lqg
+from wingrom.suppression.analysis import gust_response
+from wingrom.suppression.plant import camera_plant
+from wingrom.suppression.run import SuppressionConfig
+
+SIGMAS = (0.1, 0.15, 0.2, 0.3, 0.5, 1.0)
+
+
+def _controllers(cfg, wing, cam, vf):
+    band = (0.0, 2 * np.pi * cfg.band_hz)
+    dt = 1.0 / cfg.frame_rate
+    g = camera_plant(wing, cfg.design_factor * vf, cam, cfg.marker_nodes, zeta=cfg.zeta)
+    npx = g.meta["n_pixels"]
+    rom = reduce(g.select(outputs=list(g.output_names[:npx])), cfg.order, "mflmr", band=band)
+    flut = lqg(
+        rom, dt, effort_weight=cfg.effort_weight, noise_px=cfg.noise_px, recovery=cfg.recovery
+    )
+    g = camera_plant(wing, cfg.alleviation_factor * vf, cam, cfg.marker_nodes, zeta=cfg.zeta)
+    outs = [*g.output_names[:npx], "root_bending"]
+    rom = reduce(g.select(outputs=outs), cfg.order, "mflmr", band=band)
+    allev = lqg(
+        rom,
+        dt,
+        state_weight=0.0,
+        effort_weight=cfg.alleviation_effort_weight,
+        performance_weight=cfg.alleviation_weight,
+        n_measured=npx,
+        noise_px=cfg.noise_px,
+        recovery=cfg.alleviation_recovery,
+    )
+    return flut, allev
+
+
+def main() -> None:
+    cfg = SuppressionConfig()
+    wing = cfg.wing()
+    cam = default_camera(wing, rate=cfg.frame_rate)
+    with threadpool_limits(1):
+        vf = flutter(wing, speeds=np.linspace(20, 120, 21), zeta=cfg.zeta).speed
+        flut, allev = _controllers(cfg, wing, cam, vf)
+        print(
+            "| x flutter | sigma (m/s) | max tip heave (m) | max pixel offset (px) | "
+            "max exact - linear pixels (px) | exact-projection loop |"
+        )
+        print("|---|---|---|---|---|---|")
+        for factor, ctrl in ((cfg.alleviation_factor, allev), (1.1, flut)):
+            V = factor * vf
+            plant = camera_plant(wing, V, cam, cfg.marker_nodes, zeta=cfg.zeta)
+            npx = plant.meta["n_pixels"]
+            for sigma in SIGMAS:
+                _, w = gust.dryden(V, 10.0, cfg.frame_rate, sigma=sigma, L=cfg.gust_length)
+                names = ["root_bending", "tip_heave", *plant.output_names[:npx]]
+                lin = gust_response(plant, ctrl, w[:, 0], names, noise_px=0.0)
+                px = np.stack([lin[n] for n in plant.output_names[:npx]], axis=1)
+                rb, dep = _exact_loop(plant, ctrl, w[:, 0], cam)
+                ok = rb is not None and np.max(np.abs(rb)) < 1.5 * np.max(
+                    np.abs(lin["root_bending"])
+                )
+                print(
+                    f"| {factor:g} | {sigma:g} | {np.max(np.abs(lin['tip_heave'])):.3f} | "
+                    f"{np.max(np.abs(px)):.1f} | "
+                    + (f"{dep:.2f} | bounded |" if ok else "- | diverges |")
+                )
+
+
+def _exact_loop(plant, ctrl, w, cam):
+    """Root bending of the exactly projected loop (None if it diverged) and the largest
+    exact-minus-linearised pixel difference along its path (up to divergence)."""
+    m, npx = plant.meta, plant.meta["n_pixels"]
+    H, Dw = plant.C[:npx], plant.D[:npx, 1:]
+    worst = [0.0]
+
+    def exact(k, x, v, y_pred):
+        d = (m["marker_C"] @ x + m["marker_D"] @ v).reshape(-1, 3)
+        y = cam.project(m["marker_base"] + d).reshape(-1) - m["z0"]
+        worst[0] = max(worst[0], float(np.max(np.abs(y - H @ x - Dw @ v[1:]))))
+        return y
+
+    try:
+        rb = gust_response(plant, ctrl, w, ["root_bending"], measure=exact)["root_bending"]
+    except WingromError:  # a marker reached the camera's plane
+        rb = None
+    return rb, worst[0]
+
+
+if __name__ == "__main__":
+    main()
