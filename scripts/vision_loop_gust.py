@@ -8,7 +8,9 @@ as ``wingrom.study.vision_loop.projected_response``), at 0.8 x (gust-alleviation
 and 1.1 x (flutter design) the open-loop flutter speed, and prints the largest tip heave
 of the linear loop, the largest departure of the exact from the linearised pixels along
 the exact loop's path, and whether the exactly projected loop stayed bounded (within
-1.5 x the linear loop's largest root bending) -> docs/suppression.md.
+1.5 x the linear loop's largest root bending); then 60-s records at 1.1 x: the
+exact-projection loop at 0.1 and 0.2 m/s and the loop fed by pixels tracked in rendered
+frames at 0.1 m/s -> docs/suppression.md.
 
     python scripts/vision_loop_gust.py
 """
@@ -23,6 +25,9 @@ from wingrom.aero.flutter import flutter
 from wingrom.errors import WingromError
 from wingrom.estimation.camera import default_camera
 from wingrom.reduction.api import reduce
+from wingrom.study.config import StudyConfig
+from wingrom.study.tracking import appearance
+from wingrom.study.vision_loop import vision_response
 from wingrom.suppression import lqg
 from wingrom.suppression.analysis import gust_response
 from wingrom.suppression.plant import camera_plant
@@ -86,6 +91,33 @@ def main() -> None:
                     f"{np.max(np.abs(px)):.1f} | "
                     + (f"{dep:.2f} | bounded |" if ok else "- | diverges |")
                 )
+
+        # long records at 1.1 x: the exact-projection loop at 0.1 and 0.2 m/s, and the
+        # loop fed by pixels tracked in rendered frames (default [vision] scene) at 0.1
+        V = 1.1 * vf
+        plant = camera_plant(wing, V, cam, cfg.marker_nodes, zeta=cfg.zeta)
+        for sigma in (0.1, 0.2):
+            _, w = gust.dryden(V, 60.0, cfg.frame_rate, sigma=sigma, L=cfg.gust_length)
+            rb, _ = _exact_loop(plant, flut, w[:, 0], cam)
+            print(f"60 s, 1.1 x, sigma {sigma:g}: exact-projection loop", _windows(rb))
+            if sigma == 0.1:
+                look = appearance(StudyConfig())
+                r, pix = vision_response(plant, flut, w[:, 0], cam, look)
+                print(
+                    f"60 s, 1.1 x, sigma {sigma:g}: tracked-pixel loop",
+                    _windows(r["root_bending"]),
+                    f"max |beta| {np.max(np.abs(r['flap_deflection'])):.4f} rad,",
+                    f"max |beta'| {np.max(np.abs(r['flap_rate'])):.3f} rad/s,",
+                    f"marker-frames not ok {int((pix.statuses != 0).sum())}",
+                )
+
+
+def _windows(rb) -> str:
+    """RMS root bending per 5-s window (N m), or 'diverged'."""
+    if rb is None:
+        return "diverged"
+    rms = np.sqrt(np.mean(rb.reshape(12, -1) ** 2, axis=1))
+    return f"RMS root bending per 5-s window {rms.min():.1f}-{rms.max():.1f} N m"
 
 
 def _exact_loop(plant, ctrl, w, cam):

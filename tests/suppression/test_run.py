@@ -42,3 +42,16 @@ def test_suppress_writes_a_checkable_loop(tmp_path):
     assert v["cases"]["1.1_occluded"]["occlusion"]["markers_hidden"] == 2
     assert (out / "suppression_vision.png").is_file()
     assert "tracked pixels" in (out / "suppression.html").read_text()
+
+
+def test_bad_vision_keys_are_named(tmp_path):
+    import pytest
+
+    from wingrom.errors import ConfigError
+    from wingrom.suppression.run import SuppressionConfig
+
+    for text, key in (("vision = 1", "vision"), ("vision_gate_px = 0", "vision_gate_px")):
+        f = tmp_path / "s.toml"
+        f.write_text(f"[suppression]\n{text}\n")
+        with pytest.raises(ConfigError, match=rf"^\[suppression\] {key}:"):
+            SuppressionConfig.load(f)

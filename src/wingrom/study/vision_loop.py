@@ -338,6 +338,8 @@ def _case(
         ideal_max_rate=float(np.max(np.abs(ideal["flap_rate"]))),
         # growth: a fluttering loop's second half is far larger than its first
         growth_second_over_first_half=_rms(rb[half:]) / _rms(rb[:half]),
+        ideal_growth_second_over_first_half=_rms(ideal["root_bending"][half:])
+        / _rms(ideal["root_bending"][:half]),
         rms_command_difference=_rms(vis["command"] - ideal["command"]),
         rms_ideal_command=_rms(ideal["command"]),
         tracking=pixel_errors(res, r.truth, r.visible),
@@ -430,6 +432,8 @@ def run_vision(
         if not occluded:
             proj = projected_response(plant, ctrl, w[:, 0], camera)
             entry["projected_rms_root_bending"] = None if proj is None else _rms(proj)
+            if proj is not None:
+                entry["rms_root_bending_difference_projected"] = _rms(vis["root_bending"] - proj)
         if factor < 1:
             ol = gust_response(plant, None, w[:, 0], ["root_bending"])
             entry["open_rms_root_bending"] = _rms(ol["root_bending"])

@@ -119,6 +119,14 @@ class SuppressionConfig:
     vision_gate_px: float = 2.0
     vision_gust_sigma: float = 0.1
 
+    def __post_init__(self) -> None:
+        if not isinstance(self.vision, bool):
+            raise ConfigError(f"[suppression] vision: true or false, got {self.vision!r}")
+        for key in ("vision_gate_px", "vision_gust_sigma"):
+            v = getattr(self, key)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0:
+                raise ConfigError(f"[suppression] {key}: must be a number > 0, got {v!r}")
+
     @classmethod
     def load(cls, path: str | Path | None) -> SuppressionConfig:
         """Read ``[suppression]`` of a TOML file (defaults for what it omits).
