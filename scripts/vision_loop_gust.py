@@ -10,7 +10,8 @@ of the linear loop, the largest departure of the exact from the linearised pixel
 the exact loop's path, and whether the exactly projected loop stayed bounded (within
 1.5 x the linear loop's largest root bending); then 60-s records at 1.1 x: the
 exact-projection loop at 0.1 and 0.2 m/s and the loop fed by pixels tracked in rendered
-frames at 0.1 m/s -> docs/suppression.md.
+frames at 0.1 m/s; and what the [vision] occlusion does to the 10-s tracked-pixel
+record of ``wingrom suppress --vision`` at 1.1 x -> docs/suppression.md.
 
     python scripts/vision_loop_gust.py
 """
@@ -26,7 +27,7 @@ from wingrom.errors import WingromError
 from wingrom.estimation.camera import default_camera
 from wingrom.reduction.api import reduce
 from wingrom.study.config import StudyConfig
-from wingrom.study.tracking import appearance
+from wingrom.study.tracking import appearance, occluder
 from wingrom.study.vision_loop import vision_response
 from wingrom.suppression import lqg
 from wingrom.suppression.analysis import gust_response
@@ -110,6 +111,30 @@ def main() -> None:
                     f"max |beta'| {np.max(np.abs(r['flap_rate'])):.3f} rad/s,",
                     f"marker-frames not ok {int((pix.statuses != 0).sum())}",
                 )
+
+        _occlusion_effect(plant, flut, cam, V, cfg)
+
+
+def _occlusion_effect(plant, ctrl, cam, V, cfg) -> None:
+    """The 10-s record of ``wingrom suppress --vision`` at 1.1 x with and without the
+    [vision] occluder: how far the loop departs during and after the occlusion."""
+    vc = StudyConfig()
+    t, w = gust.dryden(
+        V, vc.vision_duration, cfg.frame_rate, sigma=cfg.vision_gust_sigma, L=cfg.gust_length
+    )
+    kw = dict(gate_px=cfg.vision_gate_px)
+    a, _ = vision_response(plant, ctrl, w[:, 0], cam, appearance(vc), **kw)
+    occ = occluder(vc, cam, plant.meta["marker_base"])
+    b, _ = vision_response(plant, ctrl, w[:, 0], cam, appearance(vc, occ), **kw)
+    t0, t1 = vc.occlusion_start, vc.occlusion_start + vc.occlusion_duration
+    during, later = (t >= t0) & (t < t1), t >= t1 + 2.0
+    for n in ("command", "root_bending", "flap_rate"):
+        d = np.abs(a[n] - b[n])
+        print(
+            f"occlusion at 1.1 x, {n}: max abs without {np.max(np.abs(a[n][during])):.4g}, "
+            f"with {np.max(np.abs(b[n][during])):.4g} during it; largest difference "
+            f"{d[during | (t >= t1)].max():.4g}, from 2 s after it {d[later].max():.4g}"
+        )
 
 
 def _windows(rb) -> str:
