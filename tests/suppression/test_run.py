@@ -33,6 +33,10 @@ def test_suppress_writes_a_checkable_loop(tmp_path):
     Acl = np.block([[Ad, int(k["feedback_sign"]) * Bu @ k["C"]], [k["B"] @ p["C"][:q], k["A"]]])
     assert np.max(np.abs(np.linalg.eigvals(Acl))) < 1
     assert (out / "suppression.html").is_file() and (out / "suppression_root_locus.png").is_file()
+    # the interpolated schedule: stable over the whole sweep, its controllers written
+    it = s["interpolated_schedule"]
+    assert it["closed_loop_flutter_speed"] is None and max(it["sweep_spectral_radius"]) < 1
+    assert (out / f"controller_interpolated_{V:g}.npz").is_file()
     # --vision: the loop fed by tracked pixels, beside the ideal-pixel one
     v = s["vision"]
     assert set(v["cases"]) == {"0.8", "1.1", "1.1_occluded"}

@@ -255,6 +255,19 @@ def write_suppression_report(res: SuppressionResult, out: str | Path) -> Path:
         if "reduction" in e:
             txt += f" (open loop {e['open_rms_root_bending']:.1f}, -{100 * e['reduction']:.0f} %)"
         rows.append((f"Dryden at {key} x flutter ({e['controller']})", txt))
+    it = s.get("interpolated_schedule")
+    if it:
+        v = it["closed_loop_flutter_speed"]
+        top = max(it["sweep_speeds"])
+        rows.append(
+            (
+                f"interpolated schedule ({it['order']}-state common basis, "
+                f"{len(it['design_speeds'])} designs)",
+                (f"closed-loop flutter {v:.2f} m/s" if v else f"stable to {top:.1f} m/s")
+                + f"; margins at 1.2 x {it['margins_at_1p2']['gain_db']:.1f} dB, "
+                f"{it['margins_at_1p2']['phase_deg']:.0f} deg",
+            )
+        )
     if "vision" in s:
         rows += _vision_rows(s["vision"])
     body = "".join(f"<tr><td>{html.escape(a)}</td><td>{html.escape(b)}</td></tr>" for a, b in rows)

@@ -29,6 +29,7 @@ from .analysis import (
 )
 from .design import Controller, lqg
 from .plant import camera_plant
+from .schedule import InterpolatedSchedule, interpolated_schedule
 
 
 @dataclass(frozen=True)
@@ -73,6 +74,13 @@ class SuppressionConfig:
         Modal structural damping.
     order_study : tuple of int
         ROM orders compared with the full-order LQG (empty: skip).
+    schedule_order : int
+        Order of the common reduced basis of the interpolated flutter schedule
+        (:mod:`~wingrom.suppression.schedule`; 0: skip it).
+    schedule_reference : float
+        Airspeed of its basis plant / open-loop flutter speed (below 1: stable).
+    schedule_factors : tuple of float
+        Its design airspeeds / flutter speed (covering the sweep 0.5-1.5).
     vision : bool
         Also run the loop fed by pixels tracked in rendered frames
         (:mod:`wingrom.study.vision_loop`; ``wingrom suppress --vision``); the renderer
@@ -115,6 +123,9 @@ class SuppressionConfig:
     duration: float = 10.0
     zeta: float = 0.02
     order_study: tuple[int, ...] = (6, 8, 10, 12, 16, 20, 30)
+    schedule_order: int = 20
+    schedule_reference: float = 0.95
+    schedule_factors: tuple[float, ...] = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5)
     vision: bool = False
     vision_gate_px: float = 2.0
     vision_gust_sigma: float = 0.1
@@ -252,8 +263,7 @@ class _Plants:
 def _design(cfg: SuppressionConfig, plants: _Plants, V: float, order: int | None) -> Controller:
     """Flutter-suppression LQG at ``V`` from an MFLMR model (``order=None``: full order)."""
     g = plants(V)
-    npx = g.meta["n_pixels"]
-    gp = g.select(outputs=list(g.output_names[:npx]))
+    gp = _pixels(g)
     rom = gp if order is None else reduce(gp, order, "mflmr", band=(0.0, 2 * np.pi * cfg.band_hz))
     return lqg(
         rom,
@@ -290,6 +300,62 @@ def _loop_eigs(plant: Any, ctrl: Controller | None) -> np.ndarray:
 
         return np.linalg.eigvals(discretize(plant, 1.0 / 500.0)[0])
     return np.linalg.eigvals(closed_loop(plant, ctrl)[0])
+
+
+def _pixels(g: Any) -> Any:
+    return g.select(outputs=list(g.output_names[: g.meta["n_pixels"]]))
+
+
+def _interpolated(
+    cfg: SuppressionConfig, plants: _Plants, vf: float, sweep: np.ndarray
+) -> tuple[InterpolatedSchedule, dict[str, Any]]:
+    """The flutter design at every ``schedule_factors`` speed in one basis, interpolated."""
+    n = plants(vf).n
+
+    def design(rom: Any) -> Controller:
+        return lqg(
+            rom,
+            1.0 / cfg.frame_rate,
+            effort_weight=cfg.effort_weight,
+            noise_px=cfg.noise_px,
+            recovery=cfg.recovery,
+            max_order=n,
+        )
+
+    speeds = np.round(np.asarray(cfg.schedule_factors, float) * vf, 6)
+    sched = interpolated_schedule(
+        lambda V: _pixels(plants(V)),
+        speeds,
+        cfg.schedule_reference * vf,
+        cfg.schedule_order,
+        (0.0, 2 * np.pi * cfg.band_hz),
+        design,
+    )
+    inside = sweep[(sweep >= speeds[0]) & (sweep <= speeds[-1])]
+    radius = [spectral_radius(plants(V), sched(V)) for V in inside]
+    v_cl = instability_speed(lambda V: spectral_radius(plants(V), sched(V)), inside)
+    mg = margins(plants(cfg.design_factor * vf), sched(cfg.design_factor * vf))
+    mg12 = margins(plants(1.2 * vf), sched(1.2 * vf))
+    V = 1.1 * vf
+    _, w = gust.dryden(V, cfg.duration, cfg.frame_rate, sigma=cfg.gust_sigma, L=cfg.gust_length)
+    names = ["root_bending", "flap_deflection", "flap_rate"]
+    r = gust_response(plants(V), sched(V), w[:, 0], names, noise_px=cfg.noise_px)
+    return sched, dict(
+        order=cfg.schedule_order,
+        basis_speed=cfg.schedule_reference * vf,
+        design_speeds=[float(v) for v in speeds],
+        sweep_speeds=[float(v) for v in inside],
+        sweep_spectral_radius=radius,
+        closed_loop_flutter_speed=v_cl,
+        margins_at_design=dict(gain_db=mg.gain_db, phase_deg=mg.phase_deg, disk=mg.disk),
+        margins_at_1p2=dict(gain_db=mg12.gain_db, phase_deg=mg12.phase_deg, disk=mg12.disk),
+        dryden_1p1=dict(
+            closed_rms_root_bending=_rms(r["root_bending"]),
+            max_deflection=float(np.max(np.abs(r["flap_deflection"]))),
+            max_rate=float(np.max(np.abs(r["flap_rate"]))),
+        ),
+        files="controller_interpolated_<V>.npz",
+    )
 
 
 def _order_study(
@@ -390,6 +456,7 @@ def run(cfg: SuppressionConfig, out: str | Path) -> SuppressionResult:
     responses["one_minus_cosine_1.1"] = dict(t=t1, gust=w1[:, 0], **one)
     _, wst = gust.dryden(V11, 5.0, cfg.frame_rate, sigma=cfg.gust_sigma, L=cfg.gust_length)
     study = _order_study(cfg, plants, vf, sweep, wst[:, 0])
+    sched_i, interp = _interpolated(cfg, plants, vf, sweep) if cfg.schedule_order else (None, None)
     analysed = sorted({round(float(f * vf), 3) for f in (0.8, 1.0, 1.1, 1.2, 1.3)})
     out.mkdir(parents=True, exist_ok=True)
     _files.write_with(out / "controller.npz", lambda fh: np.savez(fh, **ctrl.arrays()))
@@ -407,6 +474,10 @@ def run(cfg: SuppressionConfig, out: str | Path) -> SuppressionResult:
         _files.write_with(out / f"plant_{V:g}.npz", lambda fh, a=arrays: np.savez(fh, **a))
         ka = scheduled(V).arrays()
         _files.write_with(out / f"controller_{V:g}.npz", lambda fh, a=ka: np.savez(fh, **a))
+        if sched_i is not None and sched_i.speeds[0] <= V <= sched_i.speeds[-1]:
+            ki = sched_i(V).arrays()
+            name = f"controller_interpolated_{V:g}.npz"
+            _files.write_with(out / name, lambda fh, a=ki: np.savez(fh, **a))
     summary = dict(
         feedback_sign=ctrl.feedback_sign,
         delay_frames=ctrl.delay_frames,
@@ -436,6 +507,7 @@ def run(cfg: SuppressionConfig, out: str | Path) -> SuppressionResult:
         ),
         limits=dict(max_deflection=act.max_deflection, max_rate=act.max_rate),
         order_study=study,
+        interpolated_schedule=interp,
         config={k: getattr(cfg, k) for k in cfg.__dataclass_fields__},
     )
     _files.write_text(out / "suppression.json", json.dumps(summary, indent=2, default=float))
