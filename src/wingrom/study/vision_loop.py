@@ -205,7 +205,12 @@ def vision_response(
     look: Appearance,
     *,
     outputs: tuple[str, ...] = NAMES,
-    **tracking: Any,
+    tracker: str = "centroid",
+    window: int = 24,
+    min_contrast: float = 20.0,
+    gate_probability: float = 0.9999,
+    gate_px: float = 2.0,
+    seed: int = 0,
 ) -> tuple[dict[str, np.ndarray], RenderedPixels]:
     """Gust response of the loop fed by tracked pixels.
 
@@ -223,9 +228,8 @@ def vision_response(
         The scene.
     outputs : tuple of str
         Plant outputs to return.
-    **tracking
-        ``tracker``, ``window``, ``min_contrast``, ``gate_probability``, ``seed`` of
-        :class:`RenderedPixels`.
+    tracker, window, min_contrast, gate_probability, gate_px, seed
+        As for :class:`RenderedPixels`.
 
     Returns
     -------
@@ -239,7 +243,19 @@ def vision_response(
     >>> callable(vision_response)
     True
     """
-    pix = RenderedPixels(plant, ctrl, camera, look, w.size, **tracking)
+    pix = RenderedPixels(
+        plant,
+        ctrl,
+        camera,
+        look,
+        w.size,
+        tracker=tracker,
+        window=window,
+        min_contrast=min_contrast,
+        gate_probability=gate_probability,
+        gate_px=gate_px,
+        seed=seed,
+    )
     return gust_response(plant, ctrl, w, list(outputs), measure=pix), pix
 
 
