@@ -18,6 +18,7 @@ import numpy as np
 from ..lti.simulate import discretize
 from ..lti.system import StateSpace
 from .design import Controller
+from .ekf import PerspectiveController
 
 #: ``measure(k, x, v, y_pred) -> y`` of :func:`gust_response`.
 Measure = Callable[[int, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
@@ -216,7 +217,7 @@ def _dfreq(A: np.ndarray, B: np.ndarray, C: np.ndarray, z: np.ndarray) -> np.nda
 
 def gust_response(
     plant: StateSpace,
-    ctrl: Controller | None,
+    ctrl: Controller | PerspectiveController | None,
     gust: np.ndarray,
     outputs: Sequence[str],
     *,
@@ -234,7 +235,7 @@ def gust_response(
     ----------
     plant : StateSpace
         FULL-order plant (one disturbance input after the commands).
-    ctrl : Controller or None
+    ctrl : Controller or PerspectiveController or None
         The controller; ``None`` runs the open loop (flap held at zero).
     gust : ndarray, shape (N,)
         Gust velocity per frame (m/s).
@@ -265,26 +266,26 @@ def gust_response(
     >>> r["y0"].shape
     (5,)
     """
-    nu = 1 if ctrl is None else ctrl.C.shape[0]
+    nu = 1 if ctrl is None else ctrl.command(ctrl.initial_state()).size
     Ad, Bd = discretize(plant, plant_dt(ctrl, plant))
     idx = [plant.output_names.index(o) for o in outputs]
     N, n = gust.size, plant.n
     Bu, Bw = Bd[:, :nu], Bd[:, nu:]
     x = np.zeros(n)
-    xc = np.zeros(0 if ctrl is None else ctrl.n)
+    xc = None if ctrl is None else ctrl.initial_state()
     rng = np.random.default_rng(seed)
-    p = 0 if ctrl is None else ctrl.B.shape[1]
+    p = 0 if ctrl is None else ctrl.n_measurements
     out = np.empty((N, len(idx)))
     cmd = np.zeros(N)
     C, Dw = plant.C[idx], plant.D[idx, nu:]
     Du = plant.D[idx, :nu]
     for k in range(N):
-        u = np.zeros(nu) if ctrl is None else ctrl.feedback_sign * (ctrl.C @ xc)
+        u = np.zeros(nu) if ctrl is None else ctrl.feedback_sign * ctrl.command(xc)
         cmd[k] = u[0]
         out[k] = C @ x + Dw @ gust[k : k + 1] + Du @ u
         if ctrl is not None and measure is None:
             y = plant.C[:p] @ x + plant.D[:p, nu:] @ gust[k : k + 1]
-            xc = ctrl.A @ xc + ctrl.B @ (y + noise_px * rng.standard_normal(p))
+            xc = ctrl.step(xc, y + noise_px * rng.standard_normal(p))
         elif ctrl is not None:
             y_pred = ctrl.predicted_measurement(xc)
             y = np.asarray(measure(k, x, np.concatenate([u, gust[k : k + 1]]), y_pred), float)
@@ -295,7 +296,7 @@ def gust_response(
     return res
 
 
-def plant_dt(ctrl: Controller | None, plant: StateSpace) -> float:
+def plant_dt(ctrl: Controller | PerspectiveController | None, plant: StateSpace) -> float:
     """The frame period: the controller's, or ``plant.meta["dt"]`` for the open loop.
 
     Parameters

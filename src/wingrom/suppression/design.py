@@ -126,6 +126,60 @@ class Controller:
         """
         return DELAY_FRAMES
 
+    @property
+    def n_measurements(self) -> int:
+        """Number of measurements read (pixel offsets).
+
+        Returns
+        -------
+        int
+            ``B.shape[1]``.
+
+        Examples
+        --------
+        >>> Controller(np.zeros((1, 1)), np.ones((1, 1)), np.ones((1, 1)), np.zeros((1, 1)),
+        ...                0.01, ("y",), ("u",), None).n_measurements
+        1
+        """
+        return self.B.shape[1]
+
+    def initial_state(self) -> np.ndarray:
+        """The controller state at rest (zero).
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            Zeros.
+
+        Examples
+        --------
+        >>> Controller(np.zeros((1, 1)), np.ones((1, 1)), np.ones((1, 1)), np.zeros((1, 1)),
+        ...                0.01, ("y",), ("u",), None).initial_state().tolist()
+        [0.0]
+        """
+        return np.zeros(self.n)
+
+    def command(self, xc: np.ndarray) -> np.ndarray:
+        """The flap command of the frame before ``feedback_sign``: ``C xc``.
+
+        Parameters
+        ----------
+        xc : ndarray, shape (n,)
+            Controller state.
+
+        Returns
+        -------
+        ndarray
+            The command (``D = 0``: the frame's own pixels are not used).
+
+        Examples
+        --------
+        >>> Controller(np.zeros((1, 1)), np.ones((1, 1)), 2 * np.ones((1, 1)),
+        ...            np.zeros((1, 1)), 0.01, ("y",), ("u",), None).command(np.ones(1)).tolist()
+        [2.0]
+        """
+        return self.C @ xc
+
     def predicted_measurement(self, xc: np.ndarray) -> np.ndarray:
         """The measurement the controller expects in the frame it is about to read.
 
@@ -383,6 +437,7 @@ def lqg(
             noise_px=noise_px,
             V=plant.meta.get("V"),
             innovation_cov=S,
+            prediction_cov=P,
             process_cov=Qw,
             noise_cov=Rv,
         ),
