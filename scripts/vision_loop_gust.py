@@ -1,17 +1,19 @@
-"""How hard a gust the camera-fed loop takes before the perspective camera breaks it.
+"""How hard a gust the camera-fed loop takes: rest-linearised camera vs perspective EKF.
 
 The controllers of ``wingrom suppress`` are designed on the camera linearised at the
-undeformed markers. For each Dryden intensity this runs, on the same gust record (10 s,
-seed 0), the loop fed by the linearised pixels (noise-free) and the loop fed by the
-markers' exact perspective projections (no image, no tracker:
-as ``wingrom.study.vision_loop.projected_response``), at 0.8 x (gust-alleviation design)
-and 1.1 x (flutter design) the open-loop flutter speed, and prints the largest tip heave
-of the linear loop, the largest departure of the exact from the linearised pixels along
-the exact loop's path, and whether the exactly projected loop stayed bounded (within
-1.5 x the linear loop's largest root bending); then 60-s records at 1.1 x: the
-exact-projection loop at 0.1 and 0.2 m/s and the loop fed by pixels tracked in rendered
-frames at 0.1 m/s; and what the [vision] occlusion does to the 10-s tracked-pixel
-record of ``wingrom suppress --vision`` at 1.1 x -> docs/suppression.md.
+undeformed markers. For each Dryden intensity this runs, on the same gust record (seed
+0; the first 10 s and the whole 60 s), at 0.8 x (gust-alleviation design) and 1.1 x
+(flutter design) the open-loop flutter speed, the loop fed by the markers' exact
+perspective projections (no image, no tracker, no noise; as
+``wingrom.study.vision_loop.projected_response``) with the design's linear LQG and with
+its perspective EKF (``wingrom.suppression.ekf.PerspectiveController``), and prints the
+largest tip heave and pixel offset of the linear-pixel loop, the largest departure of the
+exact from the linearised pixels along the linear controller's exact loop, whether each
+loop stayed bounded (within 1.5 x the linear-pixel loop's largest root bending over the
+same record), and the EKF loop's flap deflection and rate over 60 s; then 60-s records at
+1.1 x fed by pixels tracked in rendered frames (linear LQG at 0.1 m/s, EKF at 1 m/s), and
+what the [vision] occlusion does to the EKF loop's 10-s record of
+``wingrom suppress --vision`` at 1.1 x -> docs/suppression.md.
 
     python scripts/vision_loop_gust.py
 """
@@ -31,10 +33,11 @@ from wingrom.study.tracking import appearance, occluder
 from wingrom.study.vision_loop import vision_response
 from wingrom.suppression import lqg
 from wingrom.suppression.analysis import gust_response
+from wingrom.suppression.ekf import PerspectiveController
 from wingrom.suppression.plant import camera_plant
 from wingrom.suppression.run import SuppressionConfig
 
-SIGMAS = (0.1, 0.15, 0.2, 0.3, 0.5, 1.0)
+SIGMAS = (0.1, 0.2, 0.3, 0.5, 1.0, 1.5, 2.0, 3.0)
 
 
 def _controllers(cfg, wing, cam, vf):
@@ -71,48 +74,83 @@ def main() -> None:
         flut, allev = _controllers(cfg, wing, cam, vf)
         print(
             "| x flutter | sigma (m/s) | max tip heave (m) | max pixel offset (px) | "
-            "max exact - linear pixels (px) | exact-projection loop |"
+            "max exact - linear pixels (px) | linear, 10 s | linear, 60 s | "
+            "perspective EKF, 10 s | perspective EKF, 60 s | EKF 60 s: max abs(beta) (rad), "
+            "max abs(beta') (rad/s) |"
         )
-        print("|---|---|---|---|---|---|")
+        print("|---|---|---|---|---|---|---|---|---|---|")
         for factor, ctrl in ((cfg.alleviation_factor, allev), (1.1, flut)):
             V = factor * vf
             plant = camera_plant(wing, V, cam, cfg.marker_nodes, zeta=cfg.zeta)
+            ekf = PerspectiveController.from_plant(ctrl, plant, cam)
             npx = plant.meta["n_pixels"]
+            alive = {"linear": True, "ekf": True}
             for sigma in SIGMAS:
-                _, w = gust.dryden(V, 10.0, cfg.frame_rate, sigma=sigma, L=cfg.gust_length)
+                row = [f"{factor:g}", f"{sigma:g}"]
+                _, w60 = gust.dryden(V, 60.0, cfg.frame_rate, sigma=sigma, L=cfg.gust_length)
+                n10 = int(10.0 * cfg.frame_rate)
                 names = ["root_bending", "tip_heave", *plant.output_names[:npx]]
-                lin = gust_response(plant, ctrl, w[:, 0], names, noise_px=0.0)
-                px = np.stack([lin[n] for n in plant.output_names[:npx]], axis=1)
-                rb, dep = _exact_loop(plant, ctrl, w[:, 0], cam)
-                ok = rb is not None and np.max(np.abs(rb)) < 1.5 * np.max(
-                    np.abs(lin["root_bending"])
-                )
-                print(
-                    f"| {factor:g} | {sigma:g} | {np.max(np.abs(lin['tip_heave'])):.3f} | "
-                    f"{np.max(np.abs(px)):.1f} | "
-                    + (f"{dep:.2f} | bounded |" if ok else "- | diverges |")
-                )
+                lin10 = gust_response(plant, ctrl, w60[:n10, 0], names, noise_px=0.0)
+                lin60 = gust_response(plant, ctrl, w60[:, 0], ["root_bending"], noise_px=0.0)
+                px = np.stack([lin10[n] for n in plant.output_names[:npx]], axis=1)
+                row += [f"{np.max(np.abs(lin10['tip_heave'])):.3f}", f"{np.max(np.abs(px)):.1f}"]
+                dep, lim = "-", "-"
+                for key, c in (("linear", ctrl), ("ekf", ekf)):
+                    if not alive[key]:
+                        row += ["(not run)", "(not run)"]
+                        continue
+                    r10, d = _exact_loop(plant, c, w60[:n10, 0], cam)
+                    if key == "linear" and r10 is not None:
+                        dep = f"{d:.2f}"
+                    ok10 = _bounded(r10, lin10["root_bending"])
+                    r60 = _exact_loop(plant, c, w60[:, 0], cam)[0] if ok10 else None
+                    ok60 = ok10 and _bounded(r60, lin60["root_bending"])
+                    row += [_word(ok10), _word(ok60) if ok10 else "-"]
+                    if key == "ekf" and ok60:
+                        lim = f"{np.max(np.abs(r60['flap_deflection'])):.4f}, "
+                        lim += f"{np.max(np.abs(r60['flap_rate'])):.2f}"
+                    alive[key] = ok10
+                row.insert(4, dep)
+                row.append(lim)
+                print("| " + " | ".join(row) + " |", flush=True)
 
-        # long records at 1.1 x: the exact-projection loop at 0.1 and 0.2 m/s, and the
-        # loop fed by pixels tracked in rendered frames (default [vision] scene) at 0.1
+        # long records at 1.1 x fed by pixels tracked in rendered frames (default
+        # [vision] scene): the linear LQG at 0.1 m/s, the perspective EKF at 1 m/s
         V = 1.1 * vf
         plant = camera_plant(wing, V, cam, cfg.marker_nodes, zeta=cfg.zeta)
-        for sigma in (0.1, 0.2):
+        ekf = PerspectiveController.from_plant(flut, plant, cam)
+        look = appearance(StudyConfig())
+        for name, ctrl, sigma in (("linear", flut, 0.1), ("perspective EKF", ekf, 1.0)):
             _, w = gust.dryden(V, 60.0, cfg.frame_rate, sigma=sigma, L=cfg.gust_length)
-            rb, _ = _exact_loop(plant, flut, w[:, 0], cam)
-            print(f"60 s, 1.1 x, sigma {sigma:g}: exact-projection loop", _windows(rb))
-            if sigma == 0.1:
-                look = appearance(StudyConfig())
-                r, pix = vision_response(plant, flut, w[:, 0], cam, look)
-                print(
-                    f"60 s, 1.1 x, sigma {sigma:g}: tracked-pixel loop",
-                    _windows(r["root_bending"]),
-                    f"max |beta| {np.max(np.abs(r['flap_deflection'])):.4f} rad,",
-                    f"max |beta'| {np.max(np.abs(r['flap_rate'])):.3f} rad/s,",
-                    f"marker-frames not ok {int((pix.statuses != 0).sum())}",
-                )
+            try:
+                r, pix = vision_response(plant, ctrl, w[:, 0], cam, look)
+            except WingromError as exc:
+                print(f"60 s, 1.1 x, sigma {sigma:g}: tracked-pixel loop, {name}: {exc}")
+                continue
+            err = np.linalg.norm(pix.positions - pix.renderer.truth, axis=2)
+            print(
+                f"60 s, 1.1 x, sigma {sigma:g}: tracked-pixel loop, {name}:",
+                _windows(r),
+                f"max |beta| {np.max(np.abs(r['flap_deflection'])):.4f} rad,",
+                f"max |beta'| {np.max(np.abs(r['flap_rate'])):.3f} rad/s,",
+                f"marker-frames not ok {int((pix.statuses != 0).sum())},",
+                f"tracking error RMS {np.sqrt(np.nanmean(err**2)):.4f} px",
+                flush=True,
+            )
 
-        _occlusion_effect(plant, flut, cam, V, cfg)
+        _occlusion_effect(plant, ekf, cam, V, cfg)
+
+
+def _word(ok: bool) -> str:
+    return "bounded" if ok else "**diverges**"
+
+
+def _bounded(r, ref) -> bool:
+    """Bounded: finite and within 1.5 x the linear-pixel loop's largest root bending."""
+    if r is None:
+        return False
+    rb = r["root_bending"]
+    return bool(np.all(np.isfinite(rb)) and np.max(np.abs(rb)) < 1.5 * np.max(np.abs(ref)))
 
 
 def _occlusion_effect(plant, ctrl, cam, V, cfg) -> None:
@@ -131,22 +169,23 @@ def _occlusion_effect(plant, ctrl, cam, V, cfg) -> None:
     for n in ("command", "root_bending", "flap_rate"):
         d = np.abs(a[n] - b[n])
         print(
-            f"occlusion at 1.1 x, {n}: max abs without {np.max(np.abs(a[n][during])):.4g}, "
+            f"occlusion at 1.1 x, sigma {cfg.vision_gust_sigma:g}, {n}: max abs without "
+            f"{np.max(np.abs(a[n][during])):.4g}, "
             f"with {np.max(np.abs(b[n][during])):.4g} during it; largest difference "
             f"{d[during | (t >= t1)].max():.4g}, from 2 s after it {d[later].max():.4g}"
         )
 
 
-def _windows(rb) -> str:
+def _windows(r) -> str:
     """RMS root bending per 5-s window (N m), or 'diverged'."""
-    if rb is None:
+    if r is None:
         return "diverged"
-    rms = np.sqrt(np.mean(rb.reshape(12, -1) ** 2, axis=1))
+    rms = np.sqrt(np.mean(r["root_bending"].reshape(12, -1) ** 2, axis=1))
     return f"RMS root bending per 5-s window {rms.min():.1f}-{rms.max():.1f} N m"
 
 
 def _exact_loop(plant, ctrl, w, cam):
-    """Root bending of the exactly projected loop (None if it diverged) and the largest
+    """Responses of the exactly projected loop (None if it diverged) and the largest
     exact-minus-linearised pixel difference along its path (up to divergence)."""
     m, npx = plant.meta, plant.meta["n_pixels"]
     H, Dw = plant.C[:npx], plant.D[:npx, 1:]
@@ -158,11 +197,12 @@ def _exact_loop(plant, ctrl, w, cam):
         worst[0] = max(worst[0], float(np.max(np.abs(y - H @ x - Dw @ v[1:]))))
         return y
 
+    names = ["root_bending", "flap_deflection", "flap_rate"]
     try:
-        rb = gust_response(plant, ctrl, w, ["root_bending"], measure=exact)["root_bending"]
+        r = gust_response(plant, ctrl, w, names, measure=exact)
     except WingromError:  # a marker reached the camera's plane
-        rb = None
-    return rb, worst[0]
+        r = None
+    return r, worst[0]
 
 
 if __name__ == "__main__":

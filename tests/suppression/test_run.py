@@ -54,7 +54,11 @@ def test_bad_vision_keys_are_named(tmp_path):
     from wingrom.errors import ConfigError
     from wingrom.suppression.run import SuppressionConfig
 
-    for text, key in (("vision = 1", "vision"), ("vision_gate_px = 0", "vision_gate_px")):
+    for text, key in (
+        ("vision = 1", "vision"),
+        ("vision_gate_px = 0", "vision_gate_px"),
+        ('vision_measurement = "ekf"', "vision_measurement"),
+    ):
         f = tmp_path / "s.toml"
         f.write_text(f"[suppression]\n{text}\n")
         with pytest.raises(ConfigError, match=rf"^\[suppression\] {key}:"):

@@ -14,6 +14,12 @@ drives, in the same run, the reference loops: the ideal-pixel loop of
 the design's Gaussian pixel noise (``ideal_noisy``), and the loop fed by the markers'
 exact projections without image or tracker (``projected_*``).
 
+The camera-fed controller is ``[suppression] vision_measurement``: by default the
+design's LQR with the extended Kalman predictor on the exact perspective projection
+(:class:`~wingrom.suppression.ekf.PerspectiveController`), whose prediction
+``pi(base + G H x) - z0`` places the windows; ``"linear"`` runs the design's LQG on the
+camera linearised at rest, as the ideal-pixel reference does.
+
 The controller's state is the predictor ``x[k|k-1]`` of the reduced model, so
 ``z0 + H xc_k`` is where each marker should be in frame ``k``, and the innovation
 covariance of the design (``ctrl.meta["innovation_cov"]``) is the gate's.
@@ -37,14 +43,15 @@ from ..lti._checks import positive_float
 from ..lti.system import StateSpace
 from ..suppression.analysis import gust_response
 from ..suppression.design import Controller
+from ..suppression.ekf import MEASUREMENTS, PerspectiveController
 from ..suppression.plant import camera_plant
 from ..suppression.run import SuppressionConfig, SuppressionResult
 from ..vision import aided
-from ..vision.render import Appearance, Renderer
+from ..vision.render import Appearance, Occluder, Renderer
 from ..vision.trackers import detect_markers, make_tracker
 from . import config as study_config
 from .config import StudyConfig
-from .tracking import appearance, occluder, pixel_errors, reacquisition
+from .tracking import appearance, pixel_errors, reacquisition
 
 NAMES = ("root_bending", "tip_heave", "flap_deflection", "flap_rate")
 
@@ -61,7 +68,7 @@ class RenderedPixels:
     ----------
     plant : StateSpace
         FULL-order plant of :func:`~wingrom.suppression.plant.camera_plant`.
-    ctrl : Controller
+    ctrl : Controller or PerspectiveController
         The controller reading the pixels (its prediction places the search windows).
     camera : Camera
         The camera of the plant's pixel outputs.
@@ -99,7 +106,7 @@ class RenderedPixels:
     def __init__(
         self,
         plant: StateSpace,
-        ctrl: Controller,
+        ctrl: Controller | PerspectiveController,
         camera: Camera,
         look: Appearance,
         n_frames: int,
@@ -199,7 +206,7 @@ class RenderedPixels:
 
 def vision_response(
     plant: StateSpace,
-    ctrl: Controller,
+    ctrl: Controller | PerspectiveController,
     w: np.ndarray,
     camera: Camera,
     look: Appearance,
@@ -218,7 +225,7 @@ def vision_response(
     ----------
     plant : StateSpace
         FULL-order plant (:func:`~wingrom.suppression.plant.camera_plant`).
-    ctrl : Controller
+    ctrl : Controller or PerspectiveController
         The controller.
     w : ndarray, shape (N,)
         Gust per frame, m/s.
@@ -260,7 +267,7 @@ def vision_response(
 
 
 def projected_response(
-    plant: StateSpace, ctrl: Controller, w: np.ndarray, camera: Camera
+    plant: StateSpace, ctrl: Controller | PerspectiveController, w: np.ndarray, camera: Camera
 ) -> np.ndarray | None:
     """Root bending of the loop fed by the markers' exact (nonlinear) projections.
 
@@ -271,7 +278,7 @@ def projected_response(
     ----------
     plant : StateSpace
         FULL-order plant (:func:`~wingrom.suppression.plant.camera_plant`).
-    ctrl : Controller
+    ctrl : Controller or PerspectiveController
         The controller.
     w : ndarray, shape (N,)
         Gust per frame, m/s.
@@ -299,6 +306,95 @@ def projected_response(
         return gust_response(plant, ctrl, w, ["root_bending"], measure=_exact)["root_bending"]
     except WingromError:
         return None
+
+
+def camera_fed(
+    ctrl: Controller, plant: StateSpace, camera: Camera, measurement: str
+) -> Controller | PerspectiveController:
+    """The controller as the camera-fed loop runs it, with the chosen measurement model.
+
+    Parameters
+    ----------
+    ctrl : Controller
+        The design's LQG (camera linearised at rest).
+    plant : StateSpace
+        The FULL-order camera plant of the run (its markers' directions of motion).
+    camera : Camera
+        The camera.
+    measurement : str
+        ``"linear"`` (``ctrl`` itself) or ``"perspective"`` (its extended Kalman
+        predictor on the exact projection).
+
+    Returns
+    -------
+    Controller or PerspectiveController
+        The controller.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown ``measurement``.
+
+    Examples
+    --------
+    >>> camera_fed(None, None, None, "linear") is None
+    True
+    """
+    if measurement == "linear":
+        return ctrl
+    if measurement == "perspective":
+        return PerspectiveController.from_plant(ctrl, plant, camera)
+    raise ConfigError(
+        f"measurement: one of {', '.join(MEASUREMENTS)}, got {measurement!r}; choose one"
+    )
+
+
+def path_occluder(
+    vcfg: StudyConfig, truth: np.ndarray, base: np.ndarray, dt: float, margin: float = 30.0
+) -> tuple[Occluder, ...]:
+    """The ``[vision]`` occluder sized to where the tip-side markers travel meanwhile.
+
+    :func:`~wingrom.study.tracking.occluder` boxes the markers' rest pixels, which a
+    wing heaving by hundreds of pixels leaves within a frame or two; this box spans the
+    tip-side markers' pixels over the occlusion window of a run with the same gust and
+    controller (``truth``), plus ``margin`` for the occluded loop's own departure.
+
+    Parameters
+    ----------
+    vcfg : StudyConfig
+        ``occlusion_start``, ``occlusion_duration``, ``occluded_fraction``.
+    truth : ndarray, shape (N, nm, 2)
+        True marker pixels per frame of the unoccluded run.
+    base : ndarray, shape (nm, 3)
+        Undeformed marker positions (the tip-side ones are hidden).
+    dt : float
+        Frame period (s).
+    margin : float
+        Pixels added on every side.
+
+    Returns
+    -------
+    tuple of Occluder
+        One occluder, or none if ``occlusion_duration`` is 0.
+
+    Examples
+    --------
+    >>> from wingrom.study.config import StudyConfig
+    >>> truth = np.zeros((3000, 2, 2)); truth[:, 1] = 100.0
+    >>> base = np.array([[0.0, 0.5, 0.0], [0.0, 1.0, 0.0]])
+    >>> path_occluder(StudyConfig(occluded_fraction=0.5), truth, base, 0.002)[0].box
+    (70.0, 70.0, 130.0, 130.0)
+    """
+    if vcfg.occlusion_duration == 0:
+        return ()
+    nm = base.shape[0]
+    hide = np.argsort(-base[:, 1], kind="stable")[: max(1, round(vcfg.occluded_fraction * nm))]
+    k0 = int(np.floor(vcfg.occlusion_start / dt))
+    k1 = int(np.ceil((vcfg.occlusion_start + vcfg.occlusion_duration) / dt)) + 1
+    seen = truth[k0:k1][:, hide].reshape(-1, 2)
+    lo, hi = seen.min(axis=0) - margin, seen.max(axis=0) + margin
+    box = tuple(float(v) for v in (*lo, *hi))
+    return (Occluder(vcfg.occlusion_start, vcfg.occlusion_duration, box, level=20.0),)
 
 
 def vision_settings(path: str | Path | None) -> StudyConfig:
@@ -384,8 +480,11 @@ def run_vision(
     (the same gust for both loops of a case): the gust-alleviation controller at
     ``cfg.alleviation_factor`` x the open-loop flutter speed (with the open loop, for the
     RMS reduction), the flutter controller at 1.1 x, and the flutter controller at 1.1 x
-    with the ``[vision]`` occluder hiding the tip-side markers (the aided tracker must
-    re-acquire them). Tracker: the first of ``vcfg.trackers``.
+    with the ``[vision]`` occlusion hiding the tip-side markers wherever they travel
+    in the 1.1 x run meanwhile (:func:`path_occluder`; the aided tracker must
+    re-acquire them). Tracker: the first of ``vcfg.trackers``. The camera-fed
+    controller's measurement model is ``cfg.vision_measurement``
+    (:func:`camera_fed`); the ideal-pixel references run the design's linear LQG.
 
     Parameters
     ----------
@@ -422,6 +521,7 @@ def run_vision(
     )
     responses = dict(res.responses)
     cases: dict[str, Any] = {}
+    truth = np.zeros((0, 0, 2))  # the 1.1 x run's marker pixels, boxed by its occluded twin
     for name, factor, ctrl, occluded in (
         (f"{cfg.alleviation_factor:g}", cfg.alleviation_factor, res.alleviation, False),
         ("1.1", 1.1, res.controller, False),
@@ -433,9 +533,11 @@ def run_vision(
             V, vcfg.vision_duration, cfg.frame_rate, sigma=cfg.vision_gust_sigma, L=cfg.gust_length
         )
         base = plant.meta["marker_base"]
-        look = appearance(vcfg, occluder(vcfg, camera, base) if occluded else ())
+        occ = path_occluder(vcfg, truth, base, 1.0 / cfg.frame_rate) if occluded else ()
+        look = appearance(vcfg, occ)
         ideal = gust_response(plant, ctrl, w[:, 0], list(NAMES), noise_px=0.0)
-        vis, pix = vision_response(plant, ctrl, w[:, 0], camera, look, **kw)
+        fed = camera_fed(ctrl, plant, camera, cfg.vision_measurement)
+        vis, pix = vision_response(plant, fed, w[:, 0], camera, look, **kw)
         entry = dict(V=V, controller="alleviation" if ctrl is res.alleviation else "flutter")
         entry.update(_case(ideal, vis, pix, limits))
         noisy = gust_response(plant, ctrl, w[:, 0], list(NAMES), noise_px=cfg.noise_px)
@@ -446,10 +548,13 @@ def run_vision(
             max_rate=float(np.max(np.abs(noisy["flap_rate"]))),
         )
         if not occluded:
-            proj = projected_response(plant, ctrl, w[:, 0], camera)
+            proj = projected_response(plant, fed, w[:, 0], camera)
             entry["projected_rms_root_bending"] = None if proj is None else _rms(proj)
             if proj is not None:
                 entry["rms_root_bending_difference_projected"] = _rms(vis["root_bending"] - proj)
+            if cfg.vision_measurement != "linear":
+                lin = projected_response(plant, ctrl, w[:, 0], camera)
+                entry["projected_linear_rms_root_bending"] = None if lin is None else _rms(lin)
         if factor < 1:
             ol = gust_response(plant, None, w[:, 0], ["root_bending"])
             entry["open_rms_root_bending"] = _rms(ol["root_bending"])
@@ -462,6 +567,7 @@ def run_vision(
             entry["occlusion"] = dict(
                 start=vcfg.occlusion_start,
                 duration=vcfg.occlusion_duration,
+                box_px=occ[0].box if occ else None,
                 **reacquisition(pix.result(), pix.renderer.visible),
             )
         err = np.linalg.norm(pix.positions - pix.renderer.truth, axis=2)
@@ -469,7 +575,9 @@ def run_vision(
             t=t, **{f"vision_{k}": v for k, v in vis.items()}, **ideal, pixel_error=err
         )
         cases[name] = entry
+        truth = pix.renderer.truth
     s["vision"] = dict(
+        measurement=cfg.vision_measurement,
         tracker=kw["tracker"],
         duration=vcfg.vision_duration,
         gust_sigma=cfg.vision_gust_sigma,

@@ -28,6 +28,7 @@ from .analysis import (
     spectral_radius,
 )
 from .design import Controller, lqg
+from .ekf import MEASUREMENTS
 from .plant import camera_plant
 from .schedule import InterpolatedSchedule, interpolated_schedule
 
@@ -88,11 +89,16 @@ class SuppressionConfig:
     vision_gate_px : float
         Linear-camera-model error (px) added to the tracking gate's covariance.
     vision_gust_sigma : float
-        Dryden intensity (m/s) of the vision-fed runs. Smaller than ``gust_sigma``: at
-        1 m/s and 1.1 x the tip heaves by some 0.37 m (a fifth of the camera distance)
-        and the perspective projection departs from the linearised camera the
-        controller was designed on so far that the loop diverges even on exactly
-        projected pixels (docs/suppression.md).
+        Dryden intensity (m/s) of the vision-fed runs; the intensity of the rest of
+        the analysis (``gust_sigma``), which the perspective measurement model holds
+        (the rest-linearised one diverges above about 0.2 m/s at 1.1 x:
+        docs/suppression.md).
+    vision_measurement : str
+        Measurement model of the camera-fed controller (one of
+        :data:`~wingrom.suppression.ekf.MEASUREMENTS`): ``"perspective"``, the
+        extended Kalman predictor on the exact projection
+        (:class:`~wingrom.suppression.ekf.PerspectiveController`), or ``"linear"``, the
+        design's LQG on the camera linearised at rest.
 
     Examples
     --------
@@ -128,11 +134,17 @@ class SuppressionConfig:
     schedule_factors: tuple[float, ...] = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5)
     vision: bool = False
     vision_gate_px: float = 2.0
-    vision_gust_sigma: float = 0.1
+    vision_gust_sigma: float = 1.0
+    vision_measurement: str = "perspective"
 
     def __post_init__(self) -> None:
         if not isinstance(self.vision, bool):
             raise ConfigError(f"[suppression] vision: true or false, got {self.vision!r}")
+        if self.vision_measurement not in MEASUREMENTS:
+            raise ConfigError(
+                f"[suppression] vision_measurement: one of {', '.join(MEASUREMENTS)}, "
+                f"got {self.vision_measurement!r}"
+            )
         for key in ("vision_gate_px", "vision_gust_sigma"):
             v = getattr(self, key)
             if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0:
