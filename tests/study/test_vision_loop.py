@@ -15,6 +15,8 @@ from wingrom.estimation.camera import default_camera
 from wingrom.reduction.api import reduce
 from wingrom.study.vision_loop import projected_response, vision_response
 from wingrom.suppression import lqg
+from wingrom.suppression.analysis import gust_response
+from wingrom.suppression.ekf import PerspectiveController
 from wingrom.suppression.plant import camera_plant
 from wingrom.suppression.run import SuppressionConfig
 from wingrom.vision import aided
@@ -101,3 +103,16 @@ def test_controller_step_resolves_the_gain_for_the_markers_seen(loop):
     H = ctrl.plant.C[: ctrl.B.shape[1]][:-4]
     # the re-solved predictor is stable on the markers left
     assert np.max(np.abs(np.linalg.eigvals(Ad - L @ H))) < 1
+
+
+def test_at_a_1_m_s_gust_the_perspective_ekf_holds_where_the_linear_camera_diverges(loop):
+    plant, ctrl, cam, _, _ = loop
+    V = plant.meta["V"]
+    _, w = gust.dryden(V, 500 / cam.rate, cam.rate, sigma=1.0, L=50.0, seed=3)
+    ideal = gust_response(plant, ctrl, w[:, 0], ["root_bending"], noise_px=0.0)
+    # the rest-linearised camera: a marker reaches the camera's plane within the second
+    assert projected_response(plant, ctrl, w[:, 0], cam) is None
+    ekf = PerspectiveController.from_plant(ctrl, plant, cam)
+    rb = projected_response(plant, ekf, w[:, 0], cam)
+    assert rb is not None
+    assert np.max(np.abs(rb)) < 1.5 * np.max(np.abs(ideal["root_bending"]))
