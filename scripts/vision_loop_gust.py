@@ -29,15 +29,15 @@ from wingrom.errors import WingromError
 from wingrom.estimation.camera import default_camera
 from wingrom.reduction.api import reduce
 from wingrom.study.config import StudyConfig
-from wingrom.study.tracking import appearance, occluder
-from wingrom.study.vision_loop import vision_response
+from wingrom.study.tracking import appearance
+from wingrom.study.vision_loop import path_occluder, vision_response
 from wingrom.suppression import lqg
 from wingrom.suppression.analysis import gust_response
 from wingrom.suppression.ekf import PerspectiveController
 from wingrom.suppression.plant import camera_plant
 from wingrom.suppression.run import SuppressionConfig
 
-SIGMAS = (0.1, 0.2, 0.3, 0.5, 1.0, 1.5, 2.0, 3.0)
+SIGMAS = (0.1, 0.2, 0.3, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0)
 
 
 def _controllers(cfg, wing, cam, vf):
@@ -155,15 +155,22 @@ def _bounded(r, ref) -> bool:
 
 def _occlusion_effect(plant, ctrl, cam, V, cfg) -> None:
     """The 10-s record of ``wingrom suppress --vision`` at 1.1 x with and without the
-    [vision] occluder: how far the loop departs during and after the occlusion."""
+    [vision] occlusion (boxed over the markers' path, as ``run_vision`` does): how far
+    the loop departs during and after the occlusion."""
     vc = StudyConfig()
     t, w = gust.dryden(
         V, vc.vision_duration, cfg.frame_rate, sigma=cfg.vision_gust_sigma, L=cfg.gust_length
     )
     kw = dict(gate_px=cfg.vision_gate_px)
-    a, _ = vision_response(plant, ctrl, w[:, 0], cam, appearance(vc), **kw)
-    occ = occluder(vc, cam, plant.meta["marker_base"])
-    b, _ = vision_response(plant, ctrl, w[:, 0], cam, appearance(vc, occ), **kw)
+    a, pa = vision_response(plant, ctrl, w[:, 0], cam, appearance(vc), **kw)
+    occ = path_occluder(vc, pa.renderer.truth, plant.meta["marker_base"], 1.0 / cfg.frame_rate)
+    b, pb = vision_response(plant, ctrl, w[:, 0], cam, appearance(vc, occ), **kw)
+    hidden = ~pb.renderer.visible
+    print(
+        f"occlusion box {np.round(occ[0].box, 1).tolist()} px: marker-frames hidden "
+        f"{int(hidden.sum())}, not ok {int((pb.statuses != 0).sum())}, ok while hidden "
+        f"{int(((pb.statuses == 0) & hidden).sum())}"
+    )
     t0, t1 = vc.occlusion_start, vc.occlusion_start + vc.occlusion_duration
     during, later = (t >= t0) & (t < t1), t >= t1 + 2.0
     for n in ("command", "root_bending", "flap_rate"):
