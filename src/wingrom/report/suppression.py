@@ -197,7 +197,8 @@ def _vision_rows(v: dict) -> list[tuple[str, str]]:
                 f"; {e['occlusion']['markers_hidden']} markers hidden, re-acquired after "
                 f"{e['occlusion']['max_delay_frames']} frames"
             )
-        rows.append((f"tracked pixels, {key} x ({e['controller']})", txt))
+        how = f"{v.get('measurement', 'linear')} camera model, gust {v['gust_sigma']:g} m/s"
+        rows.append((f"tracked pixels, {key} x ({e['controller']}; {how})", txt))
     return rows
 
 
