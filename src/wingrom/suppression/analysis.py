@@ -18,6 +18,10 @@ import numpy as np
 from ..lti.simulate import discretize
 from ..lti.system import StateSpace
 from .design import Controller
+from .ekf import PerspectiveController
+
+#: ``measure(k, x, v, y_pred) -> y`` of :func:`gust_response`.
+Measure = Callable[[int, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
 
 def closed_loop(plant: StateSpace, ctrl: Controller) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -213,20 +217,25 @@ def _dfreq(A: np.ndarray, B: np.ndarray, C: np.ndarray, z: np.ndarray) -> np.nda
 
 def gust_response(
     plant: StateSpace,
-    ctrl: Controller | None,
+    ctrl: Controller | PerspectiveController | None,
     gust: np.ndarray,
     outputs: Sequence[str],
     *,
     noise_px: float = 0.1,
     seed: int = 0,
+    measure: Measure | None = None,
 ) -> dict[str, np.ndarray]:
     """Time response of named plant outputs to a sampled gust, closed or open loop.
+
+    Frame ``k``: the command ``u_k`` from the controller state (frames up to ``k - 1``),
+    the outputs, the measurement ``y_k`` (ideal pixels plus Gaussian noise, or
+    ``measure``), the controller update with ``y_k``, the plant's step over the frame.
 
     Parameters
     ----------
     plant : StateSpace
         FULL-order plant (one disturbance input after the commands).
-    ctrl : Controller or None
+    ctrl : Controller or PerspectiveController or None
         The controller; ``None`` runs the open loop (flap held at zero).
     gust : ndarray, shape (N,)
         Gust velocity per frame (m/s).
@@ -236,6 +245,14 @@ def gust_response(
         Pixel-noise standard deviation fed to the controller.
     seed : int
         Seed of the pixel noise.
+    measure : callable, optional
+        ``measure(k, x, v, y_pred) -> y``: the controller's measurement of frame ``k``
+        from the plant state ``x``, its input ``v = [u_k; w_k]`` and the controller's
+        prediction ``y_pred``
+        (:meth:`~wingrom.suppression.Controller.predicted_measurement`; e.g. pixels
+        tracked in a rendered frame); NaN entries (lost markers) are missing
+        (:meth:`~wingrom.suppression.Controller.step`). Default: the plant's pixel
+        outputs plus ``noise_px`` Gaussian noise.
 
     Returns
     -------
@@ -249,33 +266,37 @@ def gust_response(
     >>> r["y0"].shape
     (5,)
     """
-    nu = 1 if ctrl is None else ctrl.C.shape[0]
+    nu = 1 if ctrl is None else ctrl.command(ctrl.initial_state()).size
     Ad, Bd = discretize(plant, plant_dt(ctrl, plant))
     idx = [plant.output_names.index(o) for o in outputs]
     N, n = gust.size, plant.n
     Bu, Bw = Bd[:, :nu], Bd[:, nu:]
     x = np.zeros(n)
-    xc = np.zeros(0 if ctrl is None else ctrl.n)
+    xc = None if ctrl is None else ctrl.initial_state()
     rng = np.random.default_rng(seed)
-    p = 0 if ctrl is None else ctrl.B.shape[1]
+    p = 0 if ctrl is None else ctrl.n_measurements
     out = np.empty((N, len(idx)))
     cmd = np.zeros(N)
     C, Dw = plant.C[idx], plant.D[idx, nu:]
     Du = plant.D[idx, :nu]
     for k in range(N):
-        u = np.zeros(nu) if ctrl is None else ctrl.feedback_sign * (ctrl.C @ xc)
+        u = np.zeros(nu) if ctrl is None else ctrl.feedback_sign * ctrl.command(xc)
         cmd[k] = u[0]
         out[k] = C @ x + Dw @ gust[k : k + 1] + Du @ u
-        if ctrl is not None:
+        if ctrl is not None and measure is None:
             y = plant.C[:p] @ x + plant.D[:p, nu:] @ gust[k : k + 1]
-            xc = ctrl.A @ xc + ctrl.B @ (y + noise_px * rng.standard_normal(p))
+            xc = ctrl.step(xc, y + noise_px * rng.standard_normal(p))
+        elif ctrl is not None:
+            y_pred = ctrl.predicted_measurement(xc)
+            y = np.asarray(measure(k, x, np.concatenate([u, gust[k : k + 1]]), y_pred), float)
+            xc = ctrl.step(xc, y)
         x = Ad @ x + Bu @ u + Bw @ gust[k : k + 1]
     res = {o: out[:, j] for j, o in enumerate(outputs)}
     res["command"] = cmd
     return res
 
 
-def plant_dt(ctrl: Controller | None, plant: StateSpace) -> float:
+def plant_dt(ctrl: Controller | PerspectiveController | None, plant: StateSpace) -> float:
     """The frame period: the controller's, or ``plant.meta["dt"]`` for the open loop.
 
     Parameters
