@@ -9,7 +9,7 @@ import numpy as np
 from scipy.optimize import brentq, linear_sum_assignment
 
 from ..errors import UnstableSystemError, WingromError
-from ..lti._checks import positive_float
+from ..lti._checks import integer, positive_float
 
 if TYPE_CHECKING:
     from .wing import Wing
@@ -90,7 +90,7 @@ def _static_root(ev: np.ndarray) -> float:
     return float(re[np.argmin(np.abs(re))]) if re.size else -np.inf
 
 
-def _sweep(build, speeds: np.ndarray) -> FlutterResult:
+def _check_speeds(speeds: Any) -> np.ndarray:
     try:
         speeds = np.asarray(speeds, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -99,7 +99,23 @@ def _sweep(build, speeds: np.ndarray) -> FlutterResult:
         raise WingromError("speeds: must be finite")
     if speeds.ndim != 1 or speeds.size < 2 or np.any(speeds <= 0) or np.any(np.diff(speeds) <= 0):
         raise WingromError("speeds: must be an increasing 1-D array of positive airspeeds")
-    eigs = [np.linalg.eigvals(build(V)) for V in speeds]
+    return speeds
+
+
+def _det_sign(ev: np.ndarray) -> float:
+    """Sign of ``det A`` from the real eigenvalues (all of them: the dense sweep)."""
+    return float(np.prod(np.sign(ev.real[np.abs(ev.imag) <= 1e-9 * np.abs(ev).max()])))
+
+
+def _root_sign(ev: np.ndarray) -> float:
+    """Sign of the real eigenvalue nearest zero (a subset of the spectrum: the sparse sweep)."""
+    return float(np.sign(_static_root(ev)))
+
+
+def _sweep(eig, speeds: Any, divergence_sign=_det_sign) -> FlutterResult:
+    """The sweep on eigenvalue sets ``eig(V)``: all of them, or the ones near the modes."""
+    speeds = _check_speeds(speeds)
+    eigs = [eig(V) for V in speeds]
     damping, freq = _track(eigs)
     # modes with no aerodynamic coupling (in-plane, axial) stay neutral without structural
     # damping; a crossing is counted once some mode's growth rate exceeds NEUTRAL * |lambda|
@@ -109,24 +125,22 @@ def _sweep(build, speeds: np.ndarray) -> FlutterResult:
             f"speeds: the system is already unstable at the first speed {speeds[0]:g} (largest "
             f"growth rate Re/|lambda| = {ab[0] + NEUTRAL:.3g}); start the sweep at a lower speed"
         )
-    speed = _first_crossing(speeds, ab, lambda V: _growth(np.linalg.eigvals(build(V))))
+    speed = _first_crossing(speeds, ab, lambda V: _growth(eig(V)))
     freq_at = kind = None
     if speed is not None:
-        ev = np.linalg.eigvals(build(speed * (1 + 1e-9)))
+        ev = eig(speed * (1 + 1e-9))
         crit = ev[np.argmax(ev.real)]
         freq_at = abs(crit.imag)
         kind = "flutter" if freq_at > 1e-6 * abs(crit) + 1e-9 else "divergence"
     # det(A) changes sign exactly when a real eigenvalue crosses zero
-    sign = np.array(
-        [np.prod(np.sign(e.real[np.abs(e.imag) <= 1e-9 * np.abs(e).max()])) for e in eigs]
-    )
+    sign = np.array([divergence_sign(e) for e in eigs])
     div = None
     flips = np.nonzero(sign[:-1] != sign[1:])[0]
     if flips.size:
         i = int(flips[0])
         div = float(
             brentq(
-                lambda V: _static_root(np.linalg.eigvals(build(V))),
+                lambda V: _static_root(eig(V)),
                 speeds[i],
                 speeds[i + 1],
                 xtol=1e-12 * speeds[i + 1],
@@ -188,6 +202,147 @@ def flutter(
     if speeds is None:
         speeds = np.linspace(2.0, 200.0, 400)
     return _sweep(
-        lambda V: wing.state_space(V, rho, damping=damping, zeta=zeta, outputs=["tip_heave"]).A,
+        lambda V: np.linalg.eigvals(
+            wing.state_space(V, rho, damping=damping, zeta=zeta, outputs=["tip_heave"]).A
+        ),
         speeds,
     )
+
+
+#: Shifts sit this fraction of their frequency to the right of ``j omega_i``.
+OFFSET = 0.05
+
+
+def _merge(ev: np.ndarray, rtol: float = 1e-7) -> np.ndarray:
+    """Eigenvalues found from several shifts, each once (ascending imaginary part)."""
+    ev = ev[np.argsort(ev.imag)]
+    out: list[complex] = []
+    for lam in ev:
+        if not any(abs(lam - mu) <= rtol * max(abs(lam), 1.0) for mu in out):
+            out.append(complex(lam))
+    return np.array(out)
+
+
+def structural_targets(wing: Wing, modes: int) -> np.ndarray:
+    """The lowest ``modes`` undamped structural frequencies (rad/s), by sparse shift-invert.
+
+    Parameters
+    ----------
+    wing : Wing
+        The wing.
+    modes : int
+        How many (``1 <= modes < 6 n_nodes - 1``).
+
+    Returns
+    -------
+    ndarray
+        Ascending frequencies ``sqrt(lambda)`` of ``K phi = lambda M phi`` nearest zero.
+
+    Raises
+    ------
+    WingromError
+        For ``modes`` out of range.
+
+    Examples
+    --------
+    >>> from wingrom.aero import Wing
+    >>> w = Wing.paper(n_sections=4)
+    >>> bool(np.allclose(structural_targets(w, 3), w.natural_frequencies()[:3]))
+    True
+    """
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    nq = wing.M.shape[0]
+    modes = integer(modes, "modes", low=1)
+    if modes >= nq - 1:
+        raise WingromError(f"modes: must be below {nq - 1} (the wing has {nq} DOFs), got {modes}")
+    lam = spla.eigsh(
+        sp.csc_matrix(wing.K), k=modes, M=sp.csc_matrix(wing.M), sigma=0.0, which="LM"
+    )[0]
+    return np.sqrt(np.maximum(np.sort(lam), 0.0))
+
+
+def sparse_flutter(
+    wing: Wing,
+    rho: float = 1.225,
+    speeds: Any = None,
+    *,
+    damping: str = "asjes",
+    zeta: float = 0.0,
+    modes: int = 6,
+    per_mode: int = 4,
+) -> FlutterResult:
+    """Flutter and divergence of a large ``wing`` from sparse shift-invert eigenvalues.
+
+    The sweep, tracking and Brent bisection of :func:`flutter`, on the eigenvalues of the
+    sparse descriptor model (:meth:`~wingrom.aero.wing.Wing.sparse_state_space`, ``M``
+    not inverted) that lie nearest the lowest ``modes`` structural frequencies: at each
+    airspeed ``per_mode`` eigenvalues nearest ``omega_i (j + 0.05)`` for each of them,
+    and ``per_mode`` nearest ``0.05 omega_1`` (the static root), by shift-invert Arnoldi
+    with one sparse LU per shift (the shifts sit right of the imaginary axis, where no
+    eigenvalue of a stable model is and where a flutter root arrives). Only the
+    instabilities of these modes are seen: the classical flutter of a wing involves its
+    lowest bending and torsion modes; widen ``modes`` to watch more. Divergence is where the real eigenvalue nearest zero changes sign.
+
+    Parameters
+    ----------
+    wing : Wing
+        The wing.
+    rho : float
+        Air density (kg/m^3).
+    speeds : array_like, optional
+        Increasing positive airspeeds (m/s); default 100 points in 2-200 m/s.
+    damping : {"asjes", "modal"}
+        Structural damping model; ``"modal"`` is a dense matrix, so the default is the
+        diagonal Model 2 (with ``zeta=0`` both are zero).
+    zeta : float
+        Structural damping ratio.
+    modes : int
+        Number of structural modes whose neighbourhood is searched.
+    per_mode : int
+        Eigenvalues computed near each of them.
+
+    Returns
+    -------
+    FlutterResult
+        The first instability; ``damping``/``freq`` track the eigenvalues found.
+
+    Raises
+    ------
+    WingromError
+        For a non-positive ``rho``, bad ``speeds``, ``modes`` or ``per_mode``.
+    UnstableSystemError
+        If the first speed is already unstable.
+
+    References
+    ----------
+    The paper's eqs 2-5 (the model whose eigenvalues are swept); Saad, Y. (2011)
+    Numerical Methods for Large Eigenvalue Problems, SIAM, ch. 7 (shift-invert).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wingrom.aero import Wing
+    >>> w = Wing.paper(n_sections=2)
+    >>> res = sparse_flutter(w, speeds=np.linspace(5, 200, 40), modes=3)
+    >>> res.kind, round(res.speed, 1)
+    ('flutter', 63.6)
+    """
+    rho = positive_float(rho, "rho")
+    per_mode = integer(per_mode, "per_mode", low=1)
+    if speeds is None:
+        speeds = np.linspace(2.0, 200.0, 100)
+    om = structural_targets(wing, modes)
+    # off the imaginary axis by OFFSET omega: modes without aerodynamic coupling sit exactly
+    # at j omega_i when zeta = 0, and the static root passes through 0 at divergence
+    targets = [OFFSET * om[0], *(om * (OFFSET + 1j))]
+
+    def eig(V: float) -> np.ndarray:
+        """The eigenvalues near the targets at airspeed ``V``, each once, with conjugates."""
+        g = wing.sparse_state_space(V, rho, damping=damping, zeta=zeta)
+        k = min(per_mode, g.n - 2)
+        ev = np.concatenate([g.poles_near(s, k) for s in targets])
+        return _merge(np.concatenate([ev, ev.conj()]))
+
+    return _sweep(eig, speeds, divergence_sign=_root_sign)

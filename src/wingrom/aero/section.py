@@ -266,7 +266,7 @@ class TypicalSection:
         """
         if speeds is None:
             speeds = np.linspace(0.05, 4.0, 400) * self.b * self.omega_alpha
-        return _sweep(lambda V: self.state_space(V).A, speeds)
+        return _sweep(lambda V: np.linalg.eigvals(self.state_space(V).A), speeds)
 
     def reversal_speed(self) -> float:
         """Closed-form control-reversal speed of the section's flap (Hodges and Pierce).
