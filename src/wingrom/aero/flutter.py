@@ -283,7 +283,8 @@ def sparse_flutter(
     with one sparse LU per shift (the shifts sit right of the imaginary axis, where no
     eigenvalue of a stable model is and where a flutter root arrives). Only the
     instabilities of these modes are seen: the classical flutter of a wing involves its
-    lowest bending and torsion modes; widen ``modes`` to watch more. Divergence is where the real eigenvalue nearest zero changes sign.
+    lowest bending and torsion modes; widen ``modes`` to watch more.
+    Divergence is where the real eigenvalue nearest zero changes sign.
 
     Parameters
     ----------
