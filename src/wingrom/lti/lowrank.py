@@ -708,3 +708,164 @@ def band_factors(
     FB, FC, nev = _quadrature_band(sys, edges, B, CT, tol=max(tol, 1e-12))
     info.update(method="quadrature", evaluations=nev)
     return SB + FB, SC + E.T @ FC, info
+
+
+# ------------------------------------------------------------ rational Krylov Galerkin
+
+
+def _galerkin_factor(basis: _RationalBasis) -> tuple[np.ndarray, float]:
+    """Factor ``R`` of the projected Lyapunov solution and the exact relative residual.
+
+    ``A_r Y E_r^T + E_r Y A_r^T + F_r F_r^T = 0`` is solved for ``Y = R R^T`` by
+    Hammarling's method on ``E_r^{-1} A_r``; with ``[F, E V, A V] = Q_m R_m`` the full
+    residual ``A V Y V^T E^T + E V Y V^T A^T + F F^T`` is ``Q_m (small) Q_m^T``, so its
+    2-norm is that of the small matrix.
+    """
+    from .lyapunov import lyap_chol
+
+    Ar, Er, Fr = basis.projected()
+    At = np.linalg.solve(Er, Ar)
+    Ft = np.linalg.solve(Er, Fr)
+    sf = SchurForm.of(At)
+    if np.max(sf.eigenvalues.real) >= 0:  # spurious Ritz values: more nodes cure them
+        return None, np.inf
+    R = lyap_chol(sf, Ft)
+    m = basis.F.shape[1]
+    Re, Ra, Rf = basis.Rm[:, basis.idx_e], basis.Rm[:, basis.idx_a], basis.Rm[:, :m]
+    ReR, RaR = Re @ R, Ra @ R
+    S = RaR @ ReR.T
+    res = S + S.T + Rf @ Rf.T
+    nrm0 = float(np.linalg.norm(Rf, 2) ** 2)
+    return R, float(np.linalg.norm(res, 2)) / nrm0
+
+
+def lrksm(
+    sys: SparseStateSpace,
+    rhs: Sequence[np.ndarray],
+    trans: Sequence[bool],
+    *,
+    wmin: float,
+    wmax: float,
+    tol: float = 1e-10,
+    max_nodes: int = 200,
+    candidates: int = 400,
+) -> list[ADIResult]:
+    """Low-rank Gramian factors by Galerkin projection onto a rational Krylov space.
+
+    The rational Krylov subspace method (RKSM): equation ``i`` (as in :func:`lradi`) is
+    projected onto ``V_i = span{E^{-1} F_i, (j nu_k E - A)^{-1} F_i}`` (real and
+    imaginary parts), and the small projected equation is solved by Hammarling's method:
+    ``X ~ (V R)(V R)^T``. The poles ``j nu_k`` lie on the imaginary axis and are chosen
+    greedily where the projected resolvent's residual is largest on a logarithmic grid
+    of ``candidates`` frequencies in ``[wmin, wmax]`` (plus zero), two separated peaks
+    per equation per round; every node's sparse LU serves all equations. For lightly
+    damped systems (a wing: thousands of modes, damping ratios of a few per cent and
+    less) poles at the resonances converge where ADI shifts stall. Stops when every
+    equation's exact relative Lyapunov residual (from the QR of ``[F, E V, A V]``) is at
+    most ``tol``.
+
+    Parameters
+    ----------
+    sys : SparseStateSpace
+        Stable system; only ``A`` and ``E`` are used.
+    rhs : sequence of ndarray
+        Right-hand-side factors ``F``, each ``(n, m_i)``.
+    trans : sequence of bool
+        For each, whether it is the transposed (observability) equation.
+    wmin, wmax : float
+        Frequency range (rad/s) of the node grid: below the slowest and above the
+        fastest dynamics that matter.
+    tol : float
+        Relative Lyapunov residual ``||R||_2 / ||F F^T||_2``.
+    max_nodes : int
+        Most nodes (each one sparse complex LU).
+    candidates : int
+        Grid points.
+
+    Returns
+    -------
+    list of ADIResult
+        One per equation (``iterations`` = nodes used, ``shifts`` = ``j nu_k``).
+
+    Raises
+    ------
+    WingromError
+        For a bad ``wmin``/``wmax`` or right-hand side.
+    UnstableSystemError
+        If a projected pencil is unstable (Galerkin projection of a non-normal ``A``).
+
+    Warns
+    -----
+    ConvergenceWarning
+        When ``max_nodes`` is reached above ``tol``, with the residual.
+
+    References
+    ----------
+    Druskin, V. and Simoncini, V. (2011) Adaptive rational Krylov subspaces for
+    large-scale dynamical systems. Syst. Control Lett. 60, 546-560.
+    Benner, Kuerschner and Saak (2016), Sec. 4 (greedy poles on the imaginary axis).
+
+    Examples
+    --------
+    >>> import numpy as np, scipy.sparse as sp
+    >>> g = SparseStateSpace(sp.diags([-1.0, -3.0]), [[1.0], [1.0]], [[1.0, 0.0]])
+    >>> res = lrksm(g, [g.B], [False], wmin=0.1, wmax=10.0)[0]
+    >>> bool(np.allclose(res.Z @ res.Z.T, [[0.5, 0.25], [0.25, 1 / 6]])), res.converged
+    (True, True)
+    """
+    tol = positive_float(tol, "tol")
+    wmin = positive_float(wmin, "wmin")
+    wmax = positive_float(wmax, "wmax")
+    if wmax <= wmin:
+        raise WingromError(f"wmax: must exceed wmin={wmin:g}, got {wmax:g}")
+    if len(rhs) != len(trans):
+        raise WingromError("trans: give one flag per right-hand side")
+    n = sys.n
+    E, A = sys.E_or_identity, sys.A
+    bases = []
+    for i, (F, tr) in enumerate(zip(rhs, trans, strict=True)):
+        F = np.array(F, dtype=float).reshape(n, -1)
+        if not np.any(F):
+            raise WingromError(f"rhs: right-hand side {i} is zero; the Gramian is zero")
+        b = _RationalBasis(A.T.tocsc(), E.T.tocsc(), F) if tr else _RationalBasis(A, E, F)
+        b.add(sys.e_solve(F, trans=tr))  # the pole at infinity: the resolvent's tail
+        bases.append(b)
+    grid = np.concatenate([[0.0], np.geomspace(wmin, wmax, candidates)])
+    nodes = [0.0, float(np.sqrt(wmin * wmax)), wmax]
+    used: list[float] = []
+    res = [np.inf] * len(bases)
+    Rs: list[np.ndarray | None] = [None] * len(bases)
+    while True:
+        for nu in nodes:
+            cplx = nu != 0.0
+            lu = sparse_lu((1j * nu) * E - A if cplx else -A, "sys.A", f"j nu E - A at {nu:.6g}")
+            for b, tr, r in zip(bases, trans, res, strict=True):
+                if r <= tol:
+                    continue
+                X = lu.solve(b.F.astype(complex) if cplx else b.F, trans="T" if tr else "N")
+                b.add(np.hstack([X.real, X.imag]) if cplx else X)
+            used.append(nu)
+        nxt: set[float] = set()
+        for i, b in enumerate(bases):
+            if res[i] <= tol:
+                continue
+            Rs[i], res[i] = _galerkin_factor(b)
+            if res[i] > tol:
+                nxt.update(float(grid[k]) for k in _peaks(b.residuals(grid), 2))
+        import os
+        if os.environ.get("RKDBG"): print(len(used), [b.V.shape[1] for b in bases], res)
+        if all(r <= tol for r in res) or len(used) >= max_nodes:
+            break
+        nodes = sorted(nxt - set(used)) or sorted(nxt)
+    out = []
+    for b, r, R in zip(bases, res, Rs, strict=True):
+        if r > tol:
+            warnings.warn(
+                f"rational Krylov Gramian: relative residual {r:.3g} > tol={tol:g} after "
+                f"{len(used)} nodes; the factor is accurate only to about that (raise "
+                "max_nodes or widen [wmin, wmax])",
+                ConvergenceWarning,
+                stacklevel=2,
+            )
+        out.append(ADIResult(b.V @ R, float(r), len(used), r <= tol, 1j * np.array(used)))
+    return out
