@@ -385,7 +385,8 @@ class SparseStateSpace:
         """The ``k`` eigenvalues of ``(A, E)`` nearest ``sigma`` (shift-invert Arnoldi).
 
         For a model whose slow poles are the rightmost (a structure, a rail), ``sigma=0``
-        gives the rightmost ones; for a flutter search put ``sigma`` near the mode.
+        gives the rightmost ones; for a flutter search put ``sigma`` near the mode. The
+        Arnoldi start vector is fixed (all ones), so a repeated call returns the same values.
 
         Parameters
         ----------
@@ -426,7 +427,10 @@ class SparseStateSpace:
         E = self.E_or_identity
         dtype = complex if cplx else float
         op = spla.LinearOperator((n, n), matvec=lambda x: lu.solve(E @ x), dtype=dtype)
-        mu = spla.eigs(op, k=int(k), which="LM", return_eigenvectors=False)
+        # a fixed start vector: the same call gives the same eigenvalues (a sweep's
+        # bisection re-evaluates speeds and must see the same growth rates)
+        v0 = np.ones(n, dtype=dtype)
+        mu = spla.eigs(op, k=int(k), which="LM", return_eigenvectors=False, v0=v0)
         lam = sigma + 1.0 / mu
         return lam[np.argsort(np.abs(lam - sigma))]
 

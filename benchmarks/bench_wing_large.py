@@ -1,0 +1,167 @@
+"""The large sparse wing (issue 14, item 4): sparse flutter and the low-rank reduction.
+
+1. 40 sections (560 states): the flutter speed by the sparse path
+   (:func:`wingrom.aero.flutter.sparse_flutter`, shift-invert eigenvalues near the lowest
+   structural modes) against the dense path (:func:`wingrom.aero.flutter`, all
+   eigenvalues of ``E^{-1} A`` by LAPACK), same sweep, same run; the ratio of times.
+2. 500 sections (7000 states): assembly as a sparse descriptor system and its flutter
+   speed by the sparse path (the dense path is not run: 7000 x 7000 eigenvalue problems
+   at every airspeed).
+3. The low-rank Gramians of the wing (LR-ADI with projection shifts): one gust input per
+   gust profile (a spanwise-uniform vertical gust, the sum of the per-section gust
+   columns) and the tip heave output, at 40 and 500 sections; residuals, iterations and
+   times, because they do not converge (see docs/large.md).
+
+One BLAS thread (threadpoolctl). Writes benchmarks/results/wing_large.json.
+Run: ``python benchmarks/bench_wing_large.py`` (about 5-10 minutes on this machine).
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "benchmarks" / "results" / "wing_large.json"
+SPEEDS_40 = np.linspace(40.0, 100.0, 13)
+SPEEDS_500 = np.linspace(50.0, 90.0, 9)
+V_REDUCE = 40.0  # m/s, below flutter (68.8 m/s)
+
+
+def _flutter_40() -> dict:
+    from wingrom import aero
+    from wingrom.aero.flutter import sparse_flutter
+
+    wing = aero.Wing.paper(n_sections=40)
+    t = time.perf_counter()
+    dense = aero.flutter(wing, speeds=SPEEDS_40, damping="asjes", zeta=0.0)
+    t_dense = time.perf_counter() - t
+    t = time.perf_counter()
+    sparse = sparse_flutter(wing, speeds=SPEEDS_40, zeta=0.0)
+    t_sparse = time.perf_counter() - t
+    return {
+        "sections": 40,
+        "states": 14 * 40,
+        "speeds": SPEEDS_40.tolist(),
+        "dense_speed": dense.speed,
+        "sparse_speed": sparse.speed,
+        "rel_difference": abs(sparse.speed - dense.speed) / dense.speed,
+        "dense_frequency": dense.frequency,
+        "sparse_frequency": sparse.frequency,
+        "dense_s": t_dense,
+        "sparse_s": t_sparse,
+        "sparse_over_dense_time": t_sparse / t_dense,
+    }
+
+
+def _flutter_500() -> tuple[dict, object]:
+    from wingrom import aero
+    from wingrom.aero.flutter import sparse_flutter
+
+    t = time.perf_counter()
+    wing = aero.Wing.paper(n_sections=500)
+    t_wing = time.perf_counter() - t
+    t = time.perf_counter()
+    g = wing.sparse_state_space(V_REDUCE, damping="asjes", zeta=0.02)
+    t_asm = time.perf_counter() - t
+    t = time.perf_counter()
+    res = sparse_flutter(wing, speeds=SPEEDS_500, zeta=0.0)
+    t_fl = time.perf_counter() - t
+    out = {
+        "sections": 500,
+        "states": g.n,
+        "nnz_A": int(g.A.nnz),
+        "nnz_E": int(g.E.nnz),
+        "wing_build_s": t_wing,
+        "sparse_assembly_s": t_asm,
+        "speeds": SPEEDS_500.tolist(),
+        "sparse_speed": res.speed,
+        "sparse_frequency": res.frequency,
+        "sparse_flutter_s": t_fl,
+    }
+    return out, wing
+
+
+def _lowrank(wing, sections: int) -> dict:
+    from wingrom.lti.lowrank import lradi
+    from wingrom.lti.sparse import SparseStateSpace
+
+    g = wing.sparse_state_space(V_REDUCE, damping="asjes", zeta=0.02)
+    g1 = SparseStateSpace(g.A, g.B.sum(axis=1, keepdims=True), g.C, E=g.E)
+    t = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            rc, ro = lradi(g1, [g1.B, g1.C.T], [False, True], max_iter=300, compression=False)
+            out = {
+                "residual_c": rc.residual,
+                "residual_o": ro.residual,
+                "iterations_c": rc.iterations,
+                "iterations_o": ro.iterations,
+                "converged": bool(rc.converged and ro.converged),
+            }
+        except Exception as exc:  # the benchmark records what failed
+            out = {"error": f"{type(exc).__name__}: {exc}", "converged": False}
+    out.update(
+        sections=sections,
+        states=g.n,
+        inputs="one spanwise-uniform gust (sum of the section gust columns)",
+        outputs="tip_heave",
+        V=V_REDUCE,
+        seconds=time.perf_counter() - t,
+        warnings=[str(w.message) for w in caught],
+    )
+    return out
+
+
+def main() -> None:
+    from threadpoolctl import threadpool_limits
+
+    from wingrom import aero
+    from wingrom.lti._files import write_text
+
+    with threadpool_limits(limits=1):
+        f40 = _flutter_40()
+        print(
+            f"40 sections: flutter dense {f40['dense_speed']:.10g} m/s ({f40['dense_s']:.1f} s), "
+            f"sparse {f40['sparse_speed']:.10g} m/s ({f40['sparse_s']:.1f} s), rel diff "
+            f"{f40['rel_difference']:.2e}, time ratio sparse/dense "
+            f"{f40['sparse_over_dense_time']:.2f}"
+        )
+        f500, wing500 = _flutter_500()
+        print(
+            f"500 sections: n = {f500['states']}, wing {f500['wing_build_s']:.1f} s, assembly "
+            f"{f500['sparse_assembly_s']:.2f} s, flutter {f500['sparse_speed']:.8g} m/s at "
+            f"{f500['sparse_frequency']:.6g} rad/s in {f500['sparse_flutter_s']:.1f} s"
+        )
+        lr = [_lowrank(aero.Wing.paper(n_sections=40), 40), _lowrank(wing500, 500)]
+        for r in lr:
+            print(
+                f"LR-ADI {r['sections']} sections: "
+                + (
+                    r["error"]
+                    if "error" in r
+                    else f"residuals {r['residual_c']:.3g} / {r['residual_o']:.3g} after "
+                    f"{r['iterations_c']} / {r['iterations_o']} steps"
+                )
+                + f", {r['seconds']:.1f} s"
+            )
+    result = {
+        "machine": platform.platform(),
+        "date": time.strftime("%Y-%m-%d"),
+        "blas_threads": 1,
+        "flutter_40": f40,
+        "flutter_500": f500,
+        "lowrank_gramians": lr,
+    }
+    write_text(OUT, json.dumps(result, indent=2, default=float) + "\n")
+    print(f"wrote {OUT}")
+
+
+if __name__ == "__main__":
+    main()
