@@ -223,6 +223,45 @@ def _merge(ev: np.ndarray, rtol: float = 1e-7) -> np.ndarray:
     return np.array(out)
 
 
+#: Eigenvectors with less than this share (2-norm) in the heave, pitch and lag states are
+#: modes the aerodynamics does not touch (in-plane, axial).
+UNCOUPLED = 1e-3
+
+
+def _aero_states(wing: Wing) -> np.ndarray:
+    """Mask of the states ``[q, q', z]`` the strip aerodynamics acts on or produces."""
+    nq = wing.M.shape[0]
+    mask = np.zeros(2 * nq + 2 * wing.n_nodes, bool)
+    for i in range(wing.n_nodes):
+        for d in ("heave", "pitch"):
+            mask[wing.dof(i, d)] = mask[nq + wing.dof(i, d)] = True
+    mask[2 * nq :] = True
+    return mask
+
+
+def _coupled_near(g: Any, sigma: complex, k: int, coupled: np.ndarray) -> np.ndarray:
+    """The ``k`` eigenvalues of ``(A, E)`` nearest ``sigma`` whose modes the air sees.
+
+    Shift-invert Arnoldi with eigenvectors; modes with less than :data:`UNCOUPLED` of their
+    norm in the aerodynamic states are dropped. Undamped, they sit on the imaginary axis
+    at every speed, where rounding (``||A||`` ~ 1e13 on 500 sections) puts their computed
+    real part at random either side of zero: kept, they would be read as flutter.
+    """
+    import scipy.sparse.linalg as spla
+
+    from ..lti.sparse import sparse_lu
+
+    E = g.E_or_identity
+    sigma = complex(sigma)
+    dtype = complex if sigma.imag else float
+    shift = sigma if sigma.imag else sigma.real
+    lu = sparse_lu(g.A - shift * E, "sigma", f"A - sigma E at sigma={sigma:.6g}")
+    op = spla.LinearOperator((g.n, g.n), matvec=lambda x: lu.solve(E @ x), dtype=dtype)
+    mu, X = spla.eigs(op, k=k, which="LM", v0=np.ones(g.n, dtype=dtype))
+    share = np.linalg.norm(X[coupled], axis=0) / np.linalg.norm(X, axis=0)
+    return (sigma + 1.0 / mu)[share >= UNCOUPLED]
+
+
 def structural_targets(wing: Wing, modes: int) -> np.ndarray:
     """The lowest ``modes`` undamped structural frequencies (rad/s), by sparse shift-invert.
 
@@ -283,8 +322,12 @@ def sparse_flutter(
     with one sparse LU per shift (the shifts sit right of the imaginary axis, where no
     eigenvalue of a stable model is and where a flutter root arrives). Only the
     instabilities of these modes are seen: the classical flutter of a wing involves its
-    lowest bending and torsion modes; widen ``modes`` to watch more.
-    Divergence is where the real eigenvalue nearest zero changes sign.
+    lowest bending and torsion modes; widen ``modes`` to watch more. Modes the
+    aerodynamics does not touch (less than ``UNCOUPLED = 1e-3`` of the eigenvector in the
+    heave, pitch and lag states: in-plane bending, extension) are left out: their
+    eigenvalues do not depend on the airspeed, and undamped (``zeta=0``) they lie on the
+    imaginary axis, where rounding would make them look unstable (on 500 sections it
+    does). Divergence is where the real eigenvalue nearest zero changes sign.
 
     Parameters
     ----------
@@ -339,11 +382,13 @@ def sparse_flutter(
     # at j omega_i when zeta = 0, and the static root passes through 0 at divergence
     targets = [OFFSET * om[0], *(om * (OFFSET + 1j))]
 
+    coupled = _aero_states(wing)
+
     def eig(V: float) -> np.ndarray:
-        """The eigenvalues near the targets at airspeed ``V``, each once, with conjugates."""
+        """The coupled eigenvalues near the targets at ``V``, each once, with conjugates."""
         g = wing.sparse_state_space(V, rho, damping=damping, zeta=zeta)
         k = min(per_mode, g.n - 2)
-        ev = np.concatenate([g.poles_near(s, k) for s in targets])
+        ev = np.concatenate([_coupled_near(g, s, k, coupled) for s in targets])
         return _merge(np.concatenate([ev, ev.conj()]))
 
     return _sweep(eig, speeds, divergence_sign=_root_sign)
