@@ -92,6 +92,29 @@ def test_wing_hsv_and_hinf_error_agree_with_dense(wing, method):
             assert wr.hinf_norm(r_lr - r_de, b) <= 0.05 * wr.hinf_norm(wing - r_de, b)
 
 
+def test_flbt_on_the_sparse_descriptor_wing_agrees_with_dense():
+    """13 sections, M not inverted (E = diag(I, M, I)), where LR-ADI stalls: quadrature."""
+    from wingrom.aero import Wing
+
+    g = Wing.paper().sparse_state_space(40.0)
+    # one gust profile (spanwise uniform), not one input per section
+    g = SparseStateSpace(g.A, g.B.sum(axis=1, keepdims=True), g.C, E=g.E)
+    band = (0.0, 2 * np.pi * 150.0)
+    lr = wr.Balancer(g, "flbt", band, solver="lowrank")
+    assert lr.lowrank.controllability.converged and lr.lowrank.observability.converged
+    de = wr.Balancer(g.to_dense(), "flbt", band)  # TB01ID-equilibrated dense path
+    k = lr.lowrank.nreliable
+    assert k >= 8
+    np.testing.assert_allclose(lr.hsv[:k], de.hsv[:k], rtol=1e-5)
+    w = np.linspace(*band, 40)
+    G = g.freqresp(w)  # sparse solves of the full model
+    for r in (4, 8):
+        r_lr, r_de = lr.reduce(r), de.reduce(r)
+        assert r_lr.is_stable()
+        err_de = float(np.max(_sigma_max(G - r_de.freqresp(w))))
+        assert float(np.max(_sigma_max(r_lr.freqresp(w) - r_de.freqresp(w)))) <= 0.05 * err_de
+
+
 def test_reduce_api_and_auto_solver(rail, rail_pairs):
     rom = wr.reduce(rail, 5, "bt", solver="lowrank", elimination="spa")
     assert rom.n == 5 and rom.meta["elimination"] == "spa"
@@ -102,13 +125,16 @@ def test_reduce_api_and_auto_solver(rail, rail_pairs):
     )
     assert choose_solver(rail, "auto", "bt") == "dense"  # 1357 states: small enough
     assert choose_solver(_chain(3000), "auto", "bt") == "lowrank"
-    assert choose_solver(_chain(3000), "auto", "flbt") == "dense"
+    assert choose_solver(_chain(3000), "auto", "flbt") == "lowrank"
+    assert choose_solver(_chain(3000), "auto", "bpod") == "dense"
     assert choose_solver(rail.to_dense(), "auto", "bt") == "dense"
 
 
 def test_lowrank_bad_options(rail):
     with pytest.raises(MethodError, match=r"^solver: the low-rank path implements"):
-        wr.Balancer(rail, "flbt", band=(0.0, 1.0), solver="lowrank")
+        wr.Balancer(rail, "mflmr-paper", band=(0.0, 1.0), solver="lowrank")
+    with pytest.raises(wr.WingromError, match=r"^band: the quadrature Gramians need finite"):
+        wr.Balancer(rail, "flbt", band=(1.0, np.inf), solver="lowrank")
     with pytest.raises(MethodError, match=r"^solver: unknown value"):
         wr.Balancer(rail, "bt", solver="sparse")
     with pytest.raises(MethodError, match=r"^equilibrate: the low-rank path"):

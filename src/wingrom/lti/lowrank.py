@@ -34,6 +34,7 @@ low-rank approximations. SIAM J. Sci. Comput. 38(1), A471-A499.
 
 from __future__ import annotations
 
+import itertools
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -710,162 +711,192 @@ def band_factors(
     return SB + FB, SC + E.T @ FC, info
 
 
-# ------------------------------------------------------------ rational Krylov Galerkin
+# ------------------------------------------------------- band Gramians by quadrature
+
+#: Gauss-Legendre rule of each quadrature panel.
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 
 
-def _galerkin_factor(basis: _RationalBasis) -> tuple[np.ndarray, float]:
-    """Factor ``R`` of the projected Lyapunov solution and the exact relative residual.
+def _panel_factors(
+    sys: SparseStateSpace, lo: float, hi: float, rhs: Sequence[np.ndarray], trans: Sequence[bool]
+) -> list[np.ndarray]:
+    """``Z`` with ``Z Z^T`` the Gauss rule of ``(1/pi) int_lo^hi Re x x^H d nu`` per side.
 
-    ``A_r Y E_r^T + E_r Y A_r^T + F_r F_r^T = 0`` is solved for ``Y = R R^T`` by
-    Hammarling's method on ``E_r^{-1} A_r``; with ``[F, E V, A V] = Q_m R_m`` the full
-    residual ``A V Y V^T E^T + E V Y V^T A^T + F F^T`` is ``Q_m (small) Q_m^T``, so its
-    2-norm is that of the small matrix.
+    ``x = (j nu E - A)^{-1} F`` (``trans``: ``(j nu E - A)^{-T} F``, whose conjugate is
+    the observability integrand); one sparse LU per node serves every side.
     """
-    from .lyapunov import lyap_chol
-
-    Ar, Er, Fr = basis.projected()
-    At = np.linalg.solve(Er, Ar)
-    Ft = np.linalg.solve(Er, Fr)
-    sf = SchurForm.of(At)
-    if np.max(sf.eigenvalues.real) >= 0:  # spurious Ritz values: more nodes cure them
-        return None, np.inf
-    R = lyap_chol(sf, Ft)
-    m = basis.F.shape[1]
-    Re, Ra, Rf = basis.Rm[:, basis.idx_e], basis.Rm[:, basis.idx_a], basis.Rm[:, :m]
-    ReR, RaR = Re @ R, Ra @ R
-    S = RaR @ ReR.T
-    res = S + S.T + Rf @ Rf.T
-    nrm0 = float(np.linalg.norm(Rf, 2) ** 2)
-    return R, float(np.linalg.norm(res, 2)) / nrm0
+    E, A = sys.E_or_identity, sys.A
+    out: list[list[np.ndarray]] = [[] for _ in rhs]
+    for x, w in zip(
+        0.5 * (hi + lo) + 0.5 * (hi - lo) * _GL_X, 0.5 * (hi - lo) * _GL_W, strict=True
+    ):
+        lu = sparse_lu((1j * x) * E - A, "sys.A", f"j nu E - A at nu={x:.6g}")
+        c = np.sqrt(w / np.pi)
+        for i, (F, tr) in enumerate(zip(rhs, trans, strict=True)):
+            X = lu.solve(F.astype(complex), trans="T" if tr else "N")
+            out[i] += [c * X.real, c * X.imag]
+    return [np.hstack(o) for o in out]
 
 
-def lrksm(
+def _gram_norm(Z: np.ndarray, signs: np.ndarray | None = None) -> float:
+    """``||Z diag(signs) Z^T||_2`` from a QR factorisation of ``Z`` (``O(n k^2)``)."""
+    if Z.shape[1] == 0:
+        return 0.0
+    R = np.linalg.qr(Z, mode="r")
+    S = R * signs[None, :] @ R.T if signs is not None else R @ R.T
+    return float(np.max(np.abs(np.linalg.eigvalsh(S))))
+
+
+def band_gramians(
     sys: SparseStateSpace,
-    rhs: Sequence[np.ndarray],
-    trans: Sequence[bool],
+    bands: Sequence[Band],
     *,
-    wmin: float,
-    wmax: float,
-    tol: float = 1e-10,
-    max_nodes: int = 200,
-    candidates: int = 400,
-) -> list[ADIResult]:
-    """Low-rank Gramian factors by Galerkin projection onto a rational Krylov space.
+    tol: float = 1e-8,
+    max_nodes: int = 2000,
+) -> tuple[ADIResult, ADIResult, dict[str, float]]:
+    """Low-rank factors of the frequency-limited Gramians by adaptive quadrature.
 
-    The rational Krylov subspace method (RKSM): equation ``i`` (as in :func:`lradi`) is
-    projected onto ``V_i = span{E^{-1} F_i, (j nu_k E - A)^{-1} F_i}`` (real and
-    imaginary parts), and the small projected equation is solved by Hammarling's method:
-    ``X ~ (V R)(V R)^T``. The poles ``j nu_k`` lie on the imaginary axis and are chosen
-    greedily where the projected resolvent's residual is largest on a logarithmic grid
-    of ``candidates`` frequencies in ``[wmin, wmax]`` (plus zero), two separated peaks
-    per equation per round; every node's sparse LU serves all equations. For lightly
-    damped systems (a wing: thousands of modes, damping ratios of a few per cent and
-    less) poles at the resonances converge where ADI shifts stall. Stops when every
-    equation's exact relative Lyapunov residual (from the QR of ``[F, E V, A V]``) is at
-    most ``tol``.
+    ``P_Omega = (1/2 pi) int_Omega x x^H d nu`` with ``x = (j nu E - A)^{-1} B`` over the
+    bands and their mirror images, i.e. ``(1/pi) int Re(x x^H)``, and
+    ``Q_Omega`` (in the convention of :func:`lradi`, ``Zo^T E Zc`` giving the HSVs) with
+    ``(j nu E - A)^{-H} C^T``: an 8-point Gauss rule per panel gives ``Z = [sqrt(w_k /
+    pi) Re x_k, sqrt(w_k / pi) Im x_k]``, positive semidefinite by construction, with
+    no Lyapunov equation and no projected pencil (which is what makes it work on the
+    lightly damped, strongly non-normal wing, where ADI stalls and Galerkin projections
+    turn unstable). Panels are halved where ``||Z_p Z_p^T - Z_l Z_l^T - Z_r Z_r^T||_2``
+    (the panel against its two halves, exact by a QR factorisation) is largest, until
+    the sum over the panels, relative to ``||P_Omega||_2`` (``||Q_Omega||_2``), is at
+    most ``tol``; each node's sparse LU serves both Gramians. A panel whose halving
+    does not halve an error estimate already below ``1e-6`` of the Gramian is at the
+    rounding floor of the solves and is not refined further (a warning then states the
+    estimate reached).
 
     Parameters
     ----------
     sys : SparseStateSpace
-        Stable system; only ``A`` and ``E`` are used.
-    rhs : sequence of ndarray
-        Right-hand-side factors ``F``, each ``(n, m_i)``.
-    trans : sequence of bool
-        For each, whether it is the transposed (observability) equation.
-    wmin, wmax : float
-        Frequency range (rad/s) of the node grid: below the slowest and above the
-        fastest dynamics that matter.
+        Stable system.
+    bands : list of (w1, w2)
+        Validated finite bands (rad/s).
     tol : float
-        Relative Lyapunov residual ``||R||_2 / ||F F^T||_2``.
+        Relative error estimate (2-norm) of each Gramian.
     max_nodes : int
-        Most nodes (each one sparse complex LU).
-    candidates : int
-        Grid points.
+        Most quadrature nodes (one sparse complex LU each).
 
     Returns
     -------
-    list of ADIResult
-        One per equation (``iterations`` = nodes used, ``shifts`` = ``j nu_k``).
+    controllability, observability : ADIResult
+        ``Z`` factors; ``residual`` holds the relative error estimate, ``iterations``
+        the number of nodes, ``shifts`` the panel edges.
+    info : dict
+        ``nodes``, ``panels``.
 
     Raises
     ------
     WingromError
-        For a bad ``wmin``/``wmax`` or right-hand side.
-    UnstableSystemError
-        If a projected pencil is unstable (Galerkin projection of a non-normal ``A``).
+        For an infinite band edge (use ``bt``: the Gramian of the whole axis).
 
     Warns
     -----
     ConvergenceWarning
-        When ``max_nodes`` is reached above ``tol``, with the residual.
+        When ``max_nodes`` is reached above ``tol``.
 
     References
     ----------
-    Druskin, V. and Simoncini, V. (2011) Adaptive rational Krylov subspaces for
-    large-scale dynamical systems. Syst. Control Lett. 60, 546-560.
-    Benner, Kuerschner and Saak (2016), Sec. 4 (greedy poles on the imaginary axis).
+    Gawronski, W. and Juang, J.-N. (1990) Model reduction in limited time and frequency
+    intervals. Int. J. Syst. Sci. 21(2), 349-376 (the band-limited Gramians).
 
     Examples
     --------
     >>> import numpy as np, scipy.sparse as sp
-    >>> g = SparseStateSpace(sp.diags([-1.0, -3.0]), [[1.0], [1.0]], [[1.0, 0.0]])
-    >>> res = lrksm(g, [g.B], [False], wmin=0.1, wmax=10.0)[0]
-    >>> bool(np.allclose(res.Z @ res.Z.T, [[0.5, 0.25], [0.25, 1 / 6]])), res.converged
-    (True, True)
+    >>> g = SparseStateSpace(sp.diags([-1.0]), [[1.0]], [[1.0]])
+    >>> rc, ro, info = band_gramians(g, [(0.0, 2.0)])
+    >>> round(float((rc.Z @ rc.Z.T)[0, 0]), 10), round(float(np.arctan(2.0) / np.pi), 10)
+    (0.3524163823, 0.3524163823)
     """
     tol = positive_float(tol, "tol")
-    wmin = positive_float(wmin, "wmin")
-    wmax = positive_float(wmax, "wmax")
-    if wmax <= wmin:
-        raise WingromError(f"wmax: must exceed wmin={wmin:g}, got {wmax:g}")
-    if len(rhs) != len(trans):
-        raise WingromError("trans: give one flag per right-hand side")
-    n = sys.n
-    E, A = sys.E_or_identity, sys.A
-    bases = []
-    for i, (F, tr) in enumerate(zip(rhs, trans, strict=True)):
-        F = np.array(F, dtype=float).reshape(n, -1)
-        if not np.any(F):
-            raise WingromError(f"rhs: right-hand side {i} is zero; the Gramian is zero")
-        b = _RationalBasis(A.T.tocsc(), E.T.tocsc(), F) if tr else _RationalBasis(A, E, F)
-        b.add(sys.e_solve(F, trans=tr))  # the pole at infinity: the resolvent's tail
-        bases.append(b)
-    grid = np.concatenate([[0.0], np.geomspace(wmin, wmax, candidates)])
-    nodes = [0.0, float(np.sqrt(wmin * wmax)), wmax]
-    used: list[float] = []
-    res = [np.inf] * len(bases)
-    Rs: list[np.ndarray | None] = [None] * len(bases)
-    while True:
-        for nu in nodes:
-            cplx = nu != 0.0
-            lu = sparse_lu((1j * nu) * E - A if cplx else -A, "sys.A", f"j nu E - A at {nu:.6g}")
-            for b, tr, r in zip(bases, trans, res, strict=True):
-                if r <= tol:
-                    continue
-                X = lu.solve(b.F.astype(complex) if cplx else b.F, trans="T" if tr else "N")
-                b.add(np.hstack([X.real, X.imag]) if cplx else X)
-            used.append(nu)
-        nxt: set[float] = set()
-        for i, b in enumerate(bases):
-            if res[i] <= tol:
-                continue
-            Rs[i], res[i] = _galerkin_factor(b)
-            if res[i] > tol:
-                nxt.update(float(grid[k]) for k in _peaks(b.residuals(grid), 2))
-        import os
-        if os.environ.get("RKDBG"): print(len(used), [b.V.shape[1] for b in bases], res)
-        if all(r <= tol for r in res) or len(used) >= max_nodes:
-            break
-        nodes = sorted(nxt - set(used)) or sorted(nxt)
-    out = []
-    for b, r, R in zip(bases, res, Rs, strict=True):
-        if r > tol:
-            warnings.warn(
-                f"rational Krylov Gramian: relative residual {r:.3g} > tol={tol:g} after "
-                f"{len(used)} nodes; the factor is accurate only to about that (raise "
-                "max_nodes or widen [wmin, wmax])",
-                ConvergenceWarning,
-                stacklevel=2,
+    max_nodes = integer(max_nodes, "max_nodes", low=8)
+    if any(np.isinf(w2) for _, w2 in bands):
+        raise WingromError(
+            "band: the quadrature Gramians need finite bands; for the whole axis use 'bt'"
+        )
+    rhs = [np.asarray(sys.B, dtype=float), np.ascontiguousarray(sys.C.T, dtype=float)]
+    trans = [False, True]
+    k = len(rhs)
+
+    def _halves(lo: float, hi: float) -> tuple[list[np.ndarray], list[np.ndarray]]:
+        """The Gauss factors of the two halves of ``[lo, hi]``."""
+        mid = 0.5 * (lo + hi)
+        return _panel_factors(sys, lo, mid, rhs, trans), _panel_factors(sys, mid, hi, rhs, trans)
+
+    # leaf panels: (lo, hi) -> (factors of the two halves, error estimate per side)
+    leaves: dict[tuple[float, float], tuple[list[np.ndarray], list[float]]] = {}
+    nodes = 0
+    for w1, w2 in bands:
+        edges = np.linspace(w1, w2, 9)
+        for lo, hi in itertools.pairwise(edges):
+            whole = _panel_factors(sys, lo, hi, rhs, trans)
+            left, right = _halves(lo, hi)
+            nodes += 24
+            leaves[(lo, hi)] = (
+                [np.hstack([a, b]) for a, b in zip(left, right, strict=True)],
+                [_split_error(whole[i], left[i], right[i]) for i in range(k)],
             )
-        out.append(ADIResult(b.V @ R, float(r), len(used), r <= tol, 1j * np.array(used)))
-    return out
+
+    def _factors() -> list[np.ndarray]:
+        """The accepted (finer) factors of all leaf panels, per Gramian."""
+        return [np.hstack([f[i] for f, _ in leaves.values()]) for i in range(k)]
+
+    norms = [_gram_norm(Z) for Z in _factors()]
+    err = [sum(e[i] for _, e in leaves.values()) / norms[i] for i in range(k)]
+    # a panel whose halving no longer halves its error estimate while that is already at
+    # 1e-6 of the Gramian sees rounding (the badly scaled 500-section wing: solves good to
+    # ~1e-8), not an unresolved peak: it is not refined further
+    floor: set[tuple[tuple[float, float], int]] = set()
+
+    def _open_sides() -> list[int]:
+        """Gramians above ``tol`` with a panel left to refine."""
+        return [i for i in range(k) if err[i] > tol and any((p, i) not in floor for p in leaves)]
+
+    while _open_sides() and nodes + 32 <= max_nodes:
+        side = max(_open_sides(), key=lambda i: err[i])
+        key = max((p for p in leaves if (p, side) not in floor), key=lambda p: leaves[p][1][side])
+        (lo, hi), (fine, parent) = key, leaves.pop(key)
+        mid = 0.5 * (lo + hi)
+        children = []
+        for a, b in ((lo, mid), (mid, hi)):
+            # the accepted half of the parent is the coarse rule of the new panel
+            coarse = [f[:, : f.shape[1] // 2] if a == lo else f[:, f.shape[1] // 2 :] for f in fine]
+            left, right = _halves(a, b)
+            nodes += 16
+            leaves[(a, b)] = (
+                [np.hstack([u, v]) for u, v in zip(left, right, strict=True)],
+                [_split_error(coarse[i], left[i], right[i]) for i in range(k)],
+            )
+            children.append((a, b))
+        for i in range(k):
+            now = sum(leaves[c][1][i] for c in children)
+            if ((key, i) in floor or parent[i] <= 1e-6 * norms[i]) and now > 0.5 * parent[i]:
+                floor.update((c, i) for c in children)
+        if len(leaves) % 16 == 0:
+            norms = [_gram_norm(Z) for Z in _factors()]
+        err = [sum(e[i] for _, e in leaves.values()) / norms[i] for i in range(k)]
+    Zs = _factors()
+    if max(err) > tol:
+        warnings.warn(
+            f"band Gramians: relative error estimate {max(err):.3g} > tol={tol:g} after "
+            f"{nodes} quadrature nodes ({'rounding floor of the solves' if floor else 'max_nodes'}"
+            "); the factors are accurate only to about that (raise max_nodes, or scale the "
+            "model)",
+            ConvergenceWarning,
+            stacklevel=2,
+        )
+    edges = np.array(sorted({e for p in leaves for e in p}))
+    out = [ADIResult(Zs[i], float(err[i]), nodes, err[i] <= tol, edges) for i in range(k)]
+    return out[0], out[1], {"nodes": nodes, "panels": len(leaves)}
+
+
+def _split_error(whole: np.ndarray, left: np.ndarray, right: np.ndarray) -> float:
+    """``||W W^T - L L^T - R R^T||_2``: a panel's Gauss rule against its two halves'."""
+    Z = np.hstack([whole, left, right])
+    signs = np.r_[np.ones(whole.shape[1]), -np.ones(left.shape[1] + right.shape[1])]
+    return _gram_norm(Z, signs)

@@ -115,8 +115,9 @@ class Balancer:
     solver : {"auto", "dense", "lowrank"}
         ``"dense"``: Schur-form solvers on ``n x n`` arrays (a
         :class:`~wingrom.lti.sparse.SparseStateSpace` is densified, ``E`` inverted);
-        ``"lowrank"``: low-rank ADI factors of the sparse descriptor system, ``"bt"`` and
-        ``"mflmr"`` only (:mod:`wingrom.reduction.lowrank`); ``"auto"``: low-rank for a
+        ``"lowrank"``: low-rank factors of the sparse descriptor system (ADI for ``"bt"``
+        and ``"mflmr"``, quadrature for ``"flbt"``; those three only,
+        :mod:`wingrom.reduction.lowrank`); ``"auto"``: low-rank for a
         sparse system with more than 2000 states, dense otherwise.
 
     Raises

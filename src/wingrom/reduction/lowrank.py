@@ -20,6 +20,12 @@ model ``(W^T A T, W^T B, C T, D)`` is a standard state space. Only ``n x k`` fac
     is that of a thin ``n x 2m`` block (:func:`~wingrom.reduction.gramians.split_rhs`),
     giving ``B^``; the controllability equation takes ``E B^``, the observability one
     ``C^^T`` unchanged (``Q~ = E^T Q_E E``).
+``flbt``
+    The Gawronski-Juang band-limited Gramians themselves, ``(1/2 pi) int_Omega x x^H``,
+    by adaptive Gauss quadrature of the resolvent
+    (:func:`wingrom.lti.lowrank.band_gramians`): no Lyapunov equation, so it works where
+    ADI stalls (the lightly damped, strongly non-normal wing); finite bands only, and
+    the reduced model is not guaranteed stable (check it).
 
 SPA (eq 20) residualises the trailing states of the balanced realisation of order
 ``nmin`` (the numerical rank of ``Zo^T E Zc``), ``W^T A T`` of size ``nmin x nmin``:
@@ -51,12 +57,12 @@ from typing import Any
 import numpy as np
 
 from ..errors import MethodError
-from ..lti.lowrank import ADIResult, band_factors, lradi
+from ..lti.lowrank import ADIResult, band_factors, band_gramians, lradi
 from ..lti.sparse import SparseStateSpace, as_sparse
 from .gramians import GramianFactors, bound_factors, split_rhs
 
 #: Balanced methods the low-rank path implements.
-LOWRANK_METHODS = ("bt", "mflmr")
+LOWRANK_METHODS = ("bt", "mflmr", "flbt")
 #: ``solver="auto"`` takes the low-rank path for sparse systems with more states.
 AUTO_DENSE_MAX = 2000
 SOLVERS = ("auto", "dense", "lowrank")
@@ -71,9 +77,11 @@ class LowRankInfo:
     Attributes
     ----------
     controllability, observability : ADIResult
-        The two low-rank ADI results (factors, residuals, iterations, shifts).
+        The two low-rank ADI results (factors, residuals, iterations, shifts); for
+        ``flbt`` the quadrature's (``residual`` = relative error estimate of the Gramian).
     band : dict or None
-        ``mflmr``: :func:`~wingrom.lti.lowrank.band_factors` statistics.
+        ``mflmr``: :func:`~wingrom.lti.lowrank.band_factors` statistics; ``flbt``:
+        :func:`~wingrom.lti.lowrank.band_gramians`' (nodes, panels).
     nreliable : int
         Number of leading HSVs above ``sqrt(eps) sigma_1`` (see the module docstring).
 
@@ -168,22 +176,23 @@ def lowrank_factors(
     max_iter: int = 300,
     band_tol: float = 1e-10,
 ) -> tuple[GramianFactors, LowRankInfo]:
-    """Low-rank Gramian factors of ``sys`` for ``"bt"`` or ``"mflmr"``.
+    """Low-rank Gramian factors of ``sys`` for ``"bt"``, ``"mflmr"`` or ``"flbt"``.
 
     Parameters
     ----------
     sys : SparseStateSpace or StateSpace
         Stable system (a dense one is taken as sparse with ``E = I``).
-    method : {"bt", "mflmr"}
+    method : {"bt", "mflmr", "flbt"}
         Gramian pair.
     bands : list of (w1, w2), optional
-        Validated bands (rad/s), ``"mflmr"`` only.
+        Validated bands (rad/s), ``"mflmr"`` and ``"flbt"`` (finite) only.
     tol : float
         Relative residual of each low-rank ADI solve.
     max_iter : int
         Most ADI steps per equation.
     band_tol : float
-        Relative residual of the rational Krylov projection of ``S(omega) B``.
+        Relative residual of the rational Krylov projection of ``S(omega) B``
+        (``mflmr``); relative error estimate of each quadrature Gramian (``flbt``).
 
     Returns
     -------
@@ -196,7 +205,7 @@ def lowrank_factors(
     Raises
     ------
     MethodError
-        For a method other than ``"bt"`` and ``"mflmr"``.
+        For a method other than ``"bt"``, ``"mflmr"`` and ``"flbt"``.
 
     Examples
     --------
@@ -210,6 +219,10 @@ def lowrank_factors(
     sys = as_sparse(sys)
     if method not in LOWRANK_METHODS:
         raise MethodError(f"method: the low-rank path implements {LOWRANK_METHODS}, not {method!r}")
+    if method == "flbt":
+        rc, ro, stats = band_gramians(sys, bands, tol=band_tol)
+        factors = GramianFactors(Zc_dense=rc.Z, Zo_dense=ro.Z, E=sys.E)
+        return factors, LowRankInfo(rc, ro, stats, 0)
     B, CT = np.asarray(sys.B), np.ascontiguousarray(sys.C.T)
     L = K = None
     stats = None
