@@ -7,10 +7,14 @@
 2. 500 sections (7000 states): assembly as a sparse descriptor system and its flutter
    speed by the sparse path (the dense path is not run: 7000 x 7000 eigenvalue problems
    at every airspeed).
-3. The low-rank Gramians of the wing (LR-ADI with projection shifts): one gust input per
-   gust profile (a spanwise-uniform vertical gust, the sum of the per-section gust
-   columns) and the tip heave output, at 40 and 500 sections; residuals, iterations and
-   times, because they do not converge (see docs/large.md).
+3. The low-rank reduction of the wing: one gust input per gust profile (a
+   spanwise-uniform vertical gust, the sum of the per-section gust columns) and the tip
+   heave output, ``V = 40`` m/s, Asjes damping 2 %. LR-ADI (``bt``/``mflmr``) stalls on
+   it (residuals and steps recorded); the low-rank ``flbt`` in 0-150 Hz (band Gramians
+   by quadrature) reduces it. Reference in the same run: the dense ``flbt`` at 13
+   sections (the dense path overflows on 40: ``E^{-1} A`` has entries up to 1e12). On
+   500 sections: the time of ``Balancer(..., solver="lowrank")`` and ROM errors in band
+   at 60 frequencies against sparse solves of the full model, stability of orders 1-14.
 
 One BLAS thread (threadpoolctl). Writes benchmarks/results/wing_large.json.
 Run: ``python benchmarks/bench_wing_large.py`` (about 5-10 minutes on this machine).
@@ -119,6 +123,72 @@ def _lowrank(wing, sections: int) -> dict:
     return out
 
 
+WING_BAND = (0.0, 2 * np.pi * 150.0)  # rad/s
+
+
+def _gust_profile(wing):
+    from wingrom.lti.sparse import SparseStateSpace
+
+    g = wing.sparse_state_space(V_REDUCE, damping="asjes", zeta=0.02)
+    return SparseStateSpace(g.A, g.B.sum(axis=1, keepdims=True), g.C, E=g.E)
+
+
+def _flbt(wing, sections: int, dense_reference: bool) -> dict:
+    import wingrom as wr
+
+    g = _gust_profile(wing)
+    t = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        bal = wr.Balancer(g, "flbt", WING_BAND, solver="lowrank")
+    t_lr = time.perf_counter() - t
+    info = bal.lowrank
+    out = {
+        "sections": sections,
+        "states": g.n,
+        "band_rad_s": list(WING_BAND),
+        "lowrank_s": t_lr,
+        "nodes": info.band["nodes"],
+        "error_estimate_c": info.controllability.residual,
+        "error_estimate_o": info.observability.residual,
+        "nreliable": info.nreliable,
+        "nmin": bal.nmin,
+        "hsv_rel": (bal.hsv / bal.hsv[0]).tolist(),
+        "warnings": [str(w.message) for w in caught],
+    }
+    w = np.linspace(*WING_BAND, 60)
+    t = time.perf_counter()
+    G = g.freqresp(w)
+    out["full_freqresp_60_s"] = time.perf_counter() - t
+    gmax = float(np.max(np.abs(G)))
+    rows = []
+    for r in range(1, min(14, bal.nmin) + 1):
+        for elim in ("truncate", "spa"):
+            rom = bal.reduce(r, elimination=elim)
+            err = float(np.max(np.abs(G - rom.freqresp(w)))) / gmax
+            rows.append(
+                {
+                    "order": r,
+                    "elimination": elim,
+                    "stable": bool(rom.is_stable()),
+                    "inband_rel_error": err,
+                }
+            )
+    out["roms"] = rows
+    if dense_reference:
+        t = time.perf_counter()
+        de = wr.Balancer(g.to_dense(), "flbt", WING_BAND)
+        out["dense_s"] = time.perf_counter() - t
+        k = info.nreliable
+        out["hsv_max_rel_diff_reliable"] = float(
+            np.max(np.abs(bal.hsv[:k] - de.hsv[:k]) / de.hsv[:k])
+        )
+        out["rom8_lowrank_vs_dense"] = (
+            float(np.max(np.abs(bal.reduce(8).freqresp(w) - de.reduce(8).freqresp(w)))) / gmax
+        )
+    return out
+
+
 def main() -> None:
     from threadpoolctl import threadpool_limits
 
@@ -140,6 +210,20 @@ def main() -> None:
             f"{f500['sparse_frequency']:.6g} rad/s in {f500['sparse_flutter_s']:.1f} s"
         )
         lr = [_lowrank(aero.Wing.paper(n_sections=40), 40), _lowrank(wing500, 500)]
+        fl = [
+            _flbt(aero.Wing.paper(n_sections=13), 13, True),
+            _flbt(aero.Wing.paper(n_sections=40), 40, False),
+            _flbt(wing500, 500, False),
+        ]
+        for r in fl:
+            best = min(x["inband_rel_error"] for x in r["roms"] if x["order"] <= 8)
+            print(
+                f"flbt {r['sections']} sections (n = {r['states']}): "
+                f"low-rank {r['lowrank_s']:.1f} s"
+                + (f", dense {r['dense_s']:.2f} s" if "dense_s" in r else "")
+                + f", {r['nodes']} nodes, error estimates {r['error_estimate_c']:.2g} / "
+                f"{r['error_estimate_o']:.2g}, best in-band error (orders <= 8) {best:.2e}"
+            )
         for r in lr:
             print(
                 f"LR-ADI {r['sections']} sections: "
@@ -157,7 +241,8 @@ def main() -> None:
         "blas_threads": 1,
         "flutter_40": f40,
         "flutter_500": f500,
-        "lowrank_gramians": lr,
+        "lowrank_gramians_adi": lr,
+        "flbt_lowrank": fl,
     }
     write_text(OUT, json.dumps(result, indent=2, default=float) + "\n")
     print(f"wrote {OUT}")

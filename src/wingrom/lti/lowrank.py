@@ -846,7 +846,7 @@ def band_gramians(
         """The accepted (finer) factors of all leaf panels, per Gramian."""
         return [np.hstack([f[i] for f, _ in leaves.values()]) for i in range(k)]
 
-    norms = [_gram_norm(Z) for Z in _factors()]
+    norms = [_top_eig(Z) for Z in _factors()]
     err = [sum(e[i] for _, e in leaves.values()) / norms[i] for i in range(k)]
     # a panel whose halving no longer halves its error estimate while that is already at
     # 1e-6 of the Gramian sees rounding (the badly scaled 500-section wing: solves good to
@@ -878,7 +878,7 @@ def band_gramians(
             if ((key, i) in floor or parent[i] <= 1e-6 * norms[i]) and now > 0.5 * parent[i]:
                 floor.update((c, i) for c in children)
         if len(leaves) % 16 == 0:
-            norms = [_gram_norm(Z) for Z in _factors()]
+            norms = [_top_eig(Z) for Z in _factors()]
         err = [sum(e[i] for _, e in leaves.values()) / norms[i] for i in range(k)]
     Zs = _factors()
     if max(err) > tol:
@@ -893,6 +893,22 @@ def band_gramians(
     edges = np.array(sorted({e for p in leaves for e in p}))
     out = [ADIResult(Zs[i], float(err[i]), nodes, err[i] <= tol, edges) for i in range(k)]
     return out[0], out[1], {"nodes": nodes, "panels": len(leaves)}
+
+
+def _top_eig(Z: np.ndarray) -> float:
+    """``||Z Z^T||_2`` by power iteration on ``Z^T Z`` (to 1e-3: it scales a tolerance)."""
+    v = np.ones(Z.shape[1])
+    lam = new = 0.0
+    for _ in range(100):
+        w = Z.T @ (Z @ v)
+        new = float(np.linalg.norm(w))
+        if new == 0.0:
+            return 0.0
+        v = w / new
+        if abs(new - lam) <= 1e-3 * new:
+            break
+        lam = new
+    return new
 
 
 def _split_error(whole: np.ndarray, left: np.ndarray, right: np.ndarray) -> float:
