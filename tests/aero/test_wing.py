@@ -155,6 +155,22 @@ def test_from_matrices_reproduces_uniform(tmp_path):
     np.testing.assert_array_equal(aero.Wing.load(path, chord=0.25).state_space(25.0).A, a.A)
 
 
+def test_stiffness_must_be_positive_semidefinite():
+    """An indefinite K (eigenvalue -1e-6 max|K|, by eigh) is refused; a singular one is not."""
+    wing = aero.Wing.paper(n_sections=2)
+    w2, Phi = np.linalg.eigh(wing.K)
+    for low, ok in ((-1e-6, False), (0.0, True)):
+        lam = w2.copy()
+        lam[0] = low * np.abs(wing.K).max()
+        K = (Phi * lam) @ Phi.T
+        K = 0.5 * (K + K.T)
+        if ok:
+            aero.Wing.from_matrices(wing.M, K, wing.y, chord=wing.chord, a=wing.a)
+        else:
+            with pytest.raises(wr.ModelError, match=r"^K: must be positive semi-definite"):
+                aero.Wing.from_matrices(wing.M, K, wing.y, chord=wing.chord, a=wing.a)
+
+
 def test_damping_models():
     wing = aero.Wing.paper()
     C1 = wing.damping_matrix("modal", 0.02)

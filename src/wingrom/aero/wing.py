@@ -131,8 +131,12 @@ class Wing:
             np.linalg.cholesky(M)
         except np.linalg.LinAlgError:
             raise ModelError("M: must be positive definite (check masses and inertias)") from None
-        if np.min(np.linalg.eigvalsh(K)) < -1e-9 * np.abs(K).max():
-            raise ModelError("K: must be positive semi-definite")
+        # lambda_min(K) >= -1e-9 max|K|  <=>  K + 1e-9 max|K| I is positive definite (up to
+        # the boundary): one Cholesky instead of all eigenvalues (4 s at 500 sections)
+        try:
+            np.linalg.cholesky(K + (1e-9 * np.abs(K).max()) * np.eye(nq))
+        except np.linalg.LinAlgError:
+            raise ModelError("K: must be positive semi-definite") from None
         positive_float(self.chord, "chord")
         a = _elastic_axis(self.a)
         y = real_matrix(self.y, "y", ndim=1)
