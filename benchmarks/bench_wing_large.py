@@ -93,10 +93,8 @@ def _flutter_500() -> tuple[dict, object]:
 
 def _lowrank(wing, sections: int) -> dict:
     from wingrom.lti.lowrank import lradi
-    from wingrom.lti.sparse import SparseStateSpace
 
-    g = wing.sparse_state_space(V_REDUCE, damping="asjes", zeta=0.02)
-    g1 = SparseStateSpace(g.A, g.B.sum(axis=1, keepdims=True), g.C, E=g.E)
+    g1 = _gust_profile(wing)
     t = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -113,8 +111,8 @@ def _lowrank(wing, sections: int) -> dict:
             out = {"error": f"{type(exc).__name__}: {exc}", "converged": False}
     out.update(
         sections=sections,
-        states=g.n,
-        inputs="one spanwise-uniform gust (sum of the section gust columns)",
+        states=g1.n,
+        inputs="one spanwise-uniform gust (gust='uniform': the sum of the section columns)",
         outputs="tip_heave",
         V=V_REDUCE,
         seconds=time.perf_counter() - t,
@@ -127,10 +125,7 @@ WING_BAND = (0.0, 2 * np.pi * 150.0)  # rad/s
 
 
 def _gust_profile(wing):
-    from wingrom.lti.sparse import SparseStateSpace
-
-    g = wing.sparse_state_space(V_REDUCE, damping="asjes", zeta=0.02)
-    return SparseStateSpace(g.A, g.B.sum(axis=1, keepdims=True), g.C, E=g.E)
+    return wing.sparse_state_space(V_REDUCE, damping="asjes", zeta=0.02, gust="uniform")
 
 
 def _flbt(wing, sections: int, dense_reference: bool) -> dict:

@@ -226,3 +226,5 @@ def test_sparse_wing_equals_the_dense_model():
     lam = d.poles()
     for p in g.poles_near(1j * 25.0, 4):
         assert np.min(np.abs(lam - p)) <= 1e-8 * abs(p)
+    with pytest.raises(WingromError, match=r"^gust: unknown value"):
+        w.sparse_state_space(25.0, gust="section")

@@ -96,9 +96,7 @@ def test_flbt_on_the_sparse_descriptor_wing_agrees_with_dense():
     """13 sections, M not inverted (E = diag(I, M, I)), where LR-ADI stalls: quadrature."""
     from wingrom.aero import Wing
 
-    g = Wing.paper().sparse_state_space(40.0)
-    # one gust profile (spanwise uniform), not one input per section
-    g = SparseStateSpace(g.A, g.B.sum(axis=1, keepdims=True), g.C, E=g.E)
+    g = Wing.paper().sparse_state_space(40.0, gust="uniform")  # one gust profile
     band = (0.0, 2 * np.pi * 150.0)
     lr = wr.Balancer(g, "flbt", band, solver="lowrank")
     assert lr.lowrank.controllability.converged and lr.lowrank.observability.converged

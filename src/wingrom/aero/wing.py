@@ -804,6 +804,7 @@ class Wing:
         damping: str = "asjes",
         zeta: float = 0.02,
         outputs: Any = ("tip_heave",),
+        gust: str = "sections",
     ) -> SparseStateSpace:
         """The gust model of :meth:`state_space` as a sparse descriptor system.
 
@@ -827,11 +828,21 @@ class Wing:
             Structural damping ratio.
         outputs : sequence of str or "all"
             Output names (:meth:`output_names`).
+        gust : {"sections", "uniform"}
+            One gust input per section (``gust_1 ... gust_n``, as :meth:`state_space`),
+            or one input ``gust``: the same vertical gust velocity on every section (the
+            sum of the section columns), the one gust profile a large model is reduced
+            for without carrying ``n`` input columns through every factor.
 
         Returns
         -------
         SparseStateSpace
-            States ``[q, q', z]``, one gust input per section.
+            States ``[q, q', z]``.
+
+        Raises
+        ------
+        WingromError
+            For a bad ``V``, ``rho``, ``damping``, ``gust`` or output name.
 
         Examples
         --------
@@ -840,11 +851,16 @@ class Wing:
         >>> d = w.state_space(20.0, damping="asjes")
         >>> bool(np.allclose(g.freqresp([10.0]), d.freqresp([10.0]), rtol=1e-8))
         True
+        >>> u = w.sparse_state_space(20.0, gust="uniform")
+        >>> u.input_names, bool(np.allclose(u.freqresp([10.0])[..., 0], g.freqresp([10.0]).sum(1)))
+        (('gust',), True)
         """
         import scipy.sparse as sp
 
         V = positive_float(V, "V", allow_zero=True)
         rho = positive_float(rho, "rho")
+        if gust not in ("sections", "uniform"):
+            raise WingromError(f"gust: unknown value {gust!r}; use 'sections' or 'uniform'")
         Ma, Ca, fl, edl, evl = self._strip_terms(V, rho)
         Cs = self.damping_matrix(damping, zeta)
         A, E, B = _assemble_descriptor(
@@ -865,14 +881,10 @@ class Wing:
             else ([outputs] if isinstance(outputs, str) else list(outputs))
         )
         C = self._output_rows(names, V, A.shape[0])
-        sys = SparseStateSpace(
-            A,
-            B,
-            C,
-            E=E,
-            input_names=[f"gust_{i + 1}" for i in range(self.n_nodes)],
-            output_names=names,
-        )
+        inputs = [f"gust_{i + 1}" for i in range(self.n_nodes)]
+        if gust == "uniform":
+            B, inputs = B.sum(axis=1, keepdims=True), ["gust"]
+        sys = SparseStateSpace(A, B, C, E=E, input_names=inputs, output_names=names)
         sys.meta.update(V=V, rho=rho, damping=damping, zeta=zeta, wing=self.name)
         return sys
 
