@@ -6,7 +6,8 @@
 * :mod:`~wingrom.aero.section`: the typical section;
 * :mod:`~wingrom.aero.wing`: the clamped 3-D wing; :mod:`~wingrom.aero.presets`: the
   built-in wings;
-* :mod:`~wingrom.aero.flutter`: flutter and divergence sweeps;
+* :mod:`~wingrom.aero.flutter`: flutter and divergence sweeps (dense, and ``sparse_flutter``
+  by shift-invert eigenvalues for many sections);
 * :mod:`~wingrom.aero.gust`: Gaussian, Dryden and 1-cos gusts.
 
 Examples
@@ -17,7 +18,7 @@ Examples
 """
 
 from . import gust
-from .flutter import FlutterResult, flutter
+from .flutter import FlutterResult, flutter, sparse_flutter
 from .presets import PRESETS, build_wing
 from .section import TypicalSection
 from .theodorsen import JONES, QUASI_STEADY, Wagner, section_terms
@@ -36,4 +37,5 @@ __all__ = [
     "flutter",
     "gust",
     "section_terms",
+    "sparse_flutter",
 ]
