@@ -383,7 +383,7 @@ class _Columns:
     """An ``n x k`` array grown by appending columns (capacity doubling, no copies)."""
 
     def __init__(self, n: int, cap: int = 64) -> None:
-        self._buf = np.zeros((n, cap), order="F")
+        self._buf = np.empty((n, cap), order="F")
         self.k = 0
 
     @property
@@ -393,7 +393,7 @@ class _Columns:
     def append(self, X: np.ndarray) -> None:
         need = self.k + X.shape[1]
         if need > self._buf.shape[1]:
-            buf = np.zeros((self._buf.shape[0], max(need, 2 * self._buf.shape[1])), order="F")
+            buf = np.empty((self._buf.shape[0], max(need, 2 * self._buf.shape[1])), order="F")
             buf[:, : self.k] = self.a
             self._buf = buf
         self._buf[:, self.k : need] = X
