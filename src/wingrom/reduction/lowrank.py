@@ -174,7 +174,8 @@ def lowrank_factors(
     *,
     tol: float = 1e-12,
     max_iter: int = 300,
-    band_tol: float = 1e-10,
+    band_tol: float = 1e-8,
+    quad_tol: float = 1e-10,
 ) -> tuple[GramianFactors, LowRankInfo]:
     """Low-rank Gramian factors of ``sys`` for ``"bt"``, ``"mflmr"`` or ``"flbt"``.
 
@@ -192,7 +193,10 @@ def lowrank_factors(
         Most ADI steps per equation.
     band_tol : float
         Relative residual of the rational Krylov projection of ``S(omega) B``
-        (``mflmr``); relative error estimate of each quadrature Gramian (``flbt``).
+        (``mflmr``; on rail_1357 ``1e-8`` moves the HSVs by 2e-10 relative, ``1e-10``
+        by 3e-11, at 19 instead of 21 complex LUs).
+    quad_tol : float
+        Relative error estimate of each quadrature Gramian (``flbt``).
 
     Returns
     -------
@@ -220,7 +224,7 @@ def lowrank_factors(
     if method not in LOWRANK_METHODS:
         raise MethodError(f"method: the low-rank path implements {LOWRANK_METHODS}, not {method!r}")
     if method == "flbt":
-        rc, ro, stats = band_gramians(sys, bands, tol=band_tol)
+        rc, ro, stats = band_gramians(sys, bands, tol=quad_tol)
         factors = GramianFactors(Zc_dense=rc.Z, Zo_dense=ro.Z, E=sys.E)
         return factors, LowRankInfo(rc, ro, stats, 0)
     B, CT = np.asarray(sys.B), np.ascontiguousarray(sys.C.T)
