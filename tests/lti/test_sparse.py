@@ -180,6 +180,21 @@ def test_band_factors_match_the_dense_band_matrix(bands):
     np.testing.assert_allclose(SC, refC, atol=1e-8 * np.abs(refC).max())
 
 
+def test_band_factors_symmetric_pencil_matches_the_dense_band_matrix():
+    """Symmetric A, SPD E (a heat model): the projected residuals by eigh, not Schur."""
+    rng = np.random.default_rng(3)
+    n = 100
+    E = sp.diags([0.2 * np.ones(n - 1), 2.0 + rng.random(n), 0.2 * np.ones(n - 1)], [-1, 0, 1])
+    A = sp.diags([np.ones(n - 1), -np.geomspace(2.1, 300.0, n), np.ones(n - 1)], [-1, 0, 1])
+    g = SparseStateSpace(A, rng.standard_normal((n, 2)), rng.standard_normal((2, n)), E=E)
+    dense = g.to_dense()
+    refB, refC = band_apply(dense.schur, [(0.0, 5.0)], dense.B, dense.C.T)
+    SB, SC, info = band_factors(g, [(0.0, 5.0)])
+    assert info["method"] == "krylov" and info["dim_b"] < g.n
+    np.testing.assert_allclose(SB, refB, atol=1e-8 * np.abs(refB).max())
+    np.testing.assert_allclose(SC, refC, atol=1e-8 * np.abs(refC).max())
+
+
 @pytest.mark.parametrize("bands", [[(0.0, 2.0)], [(0.5, 3.0), (10.0, 40.0)]])
 def test_band_gramians_match_the_closed_form(bands):
     """Quadrature factors vs Gawronski-Juang's P_W = S P + P S^H, S = (j/2pi) log(...)."""

@@ -365,6 +365,13 @@ def lradi(
 
 
 # --------------------------------------------------------------- frequency-limited
+def _is_symmetric(M) -> bool:
+    """Whether the sparse matrix ``M`` equals its transpose exactly."""
+    D = (M - M.T).tocsr()
+    D.eliminate_zeros()
+    return D.nnz == 0
+
+
 def _finite_edges(bands: Sequence[Band]) -> tuple[list[tuple[float, float]], float]:
     """Finite nonzero band edges with their signs, and the coefficient of ``S(inf) = I/2``."""
     edges, half = [], 0.0
@@ -410,8 +417,9 @@ class _RationalBasis:
     that instead of a second projection floors the residual at ~1e-10 on the rail.)
     """
 
-    def __init__(self, A, E, F: np.ndarray) -> None:
+    def __init__(self, A, E, F: np.ndarray, symmetric: bool = False) -> None:
         self.A, self.E, self.F = A, E, F
+        self.symmetric = symmetric
         n, m = F.shape
         self._V, self._AV, self._EV, self._Qm = (_Columns(n) for _ in range(4))
         self.Ar = np.zeros((0, 0))
@@ -485,6 +493,9 @@ class _RationalBasis:
             self.idx_a += self._extend_qr(AQ)
         return Q.shape[1]
 
+    def _symmetric_solves(self, nus: np.ndarray) -> np.ndarray | None:
+        return _symmetric_solves_impl(self.Ar, self.Er, self.Fr, nus)
+
     def projected(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return self.Ar, self.Er, self.Fr
 
@@ -495,26 +506,48 @@ class _RationalBasis:
         solve each).
         """
         m = self.F.shape[1]
-        try:
-            At = np.linalg.solve(self.Er, self.Ar)
-            T, Z = sla.schur(At, output="complex", check_finite=False)
-        except (np.linalg.LinAlgError, ValueError):
-            return np.full(nus.size, np.inf)
-        G = Z.conj().T @ np.linalg.solve(self.Er, self.Fr)
-        k, N = T.shape[0], nus.size
-        Wt = np.empty((k, m, N), dtype=complex)
-        K = -T
-        d = np.diag(T).copy()
-        idx = np.arange(k)
-        for i, nu in enumerate(nus):
-            K[idx, idx] = 1j * nu - d
-            Wt[:, :, i] = sla.solve_triangular(K, G, check_finite=False)
-        # all points at once: r = (j nu R_E - R_A) y - R_F with y = Z w, as two GEMMs
-        Y = Z @ Wt.reshape(k, m * N)
+        k, N = self.Ar.shape[0], nus.size
+        Y = self._symmetric_solves(nus) if self.symmetric else None
+        if Y is None:
+            try:
+                At = np.linalg.solve(self.Er, self.Ar)
+                T, Z = sla.schur(At, output="complex", check_finite=False)
+            except (np.linalg.LinAlgError, ValueError):
+                return np.full(nus.size, np.inf)
+            G = Z.conj().T @ np.linalg.solve(self.Er, self.Fr)
+            Wt = np.empty((k, m, N), dtype=complex)
+            K = -T
+            d = np.diag(T).copy()
+            idx = np.arange(k)
+            for i, nu in enumerate(nus):
+                K[idx, idx] = 1j * nu - d
+                Wt[:, :, i] = sla.solve_triangular(K, G, check_finite=False)
+            # all points at once: r = (j nu R_E - R_A) y - R_F with y = Z w, as two GEMMs
+            Y = Z @ Wt.reshape(k, m * N)
         PE = (self.Rm[:, self.idx_e] @ Y).reshape(-1, m, N)
         PA = (self.Rm[:, self.idx_a] @ Y).reshape(-1, m, N)
         R = PE * (1j * nus)[None, None, :] - PA - self.Rm[:, :m, None]
         return np.sqrt(np.sum(np.abs(R) ** 2, axis=(0, 1))) / self.fnorm
+
+
+def _symmetric_solves_impl(
+    Ar: np.ndarray, Er: np.ndarray, Fr: np.ndarray, nus: np.ndarray
+) -> np.ndarray | None:
+    """``y(nu) = (j nu E_r - A_r)^{-1} F_r`` for all ``nu`` from ``A_r X = E_r X Lambda``.
+
+    For symmetric ``A`` and symmetric positive definite ``E`` (a rail, a heat model) the
+    projected pencil is too; with ``X^T E_r X = I``, ``y = X (j nu - Lambda)^{-1} X^T F_r``:
+    one symmetric eigenproblem instead of a complex Schur form and a triangular solve per
+    point. ``None`` if ``E_r`` is not positive definite (then the Schur path is taken).
+    """
+    try:
+        lam, X = sla.eigh(Ar, Er, check_finite=False)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    k, m = Fr.shape
+    G = X.T @ Fr
+    W = G[:, :, None] / (1j * nus[None, None, :] - lam[:, None, None])
+    return X @ W.reshape(k, m * nus.size)
 
 
 def _peaks(r: np.ndarray, k: int) -> list[int]:
@@ -662,8 +695,10 @@ def band_factors(
             ]
         )
     )
-    bb = _RationalBasis(A, E, B)
-    bc = _RationalBasis(A.T.tocsc(), E.T.tocsc(), CT)
+    # symmetric A and E (rails, heat models): the projected residuals by eigh
+    sym = _is_symmetric(A) and _is_symmetric(E)
+    bb = _RationalBasis(A, E, B, sym)
+    bc = _RationalBasis(A.T.tocsc(), E.T.tocsc(), CT, sym)
     nodes = [0.0, 0.1 * wmax, wmax]  # a first batch without residuals: fewer rounds
     worst = np.inf
     stuck = 0
