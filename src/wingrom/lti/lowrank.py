@@ -408,7 +408,7 @@ class _Columns:
 
 
 class _RationalBasis:
-    """Orthonormal basis ``V`` of a real rational Krylov space with ``A V``, ``E V`` kept.
+    """Orthonormal basis ``V`` of a real rational Krylov space and the QR of ``[F, E V, A V]``.
 
     A QR factorisation of ``M = [F, E V, A V]``, extended column block by column block
     (``O(n k)`` per new column), gives the residual of the projected resolvent at any
@@ -421,7 +421,7 @@ class _RationalBasis:
         self.A, self.E, self.F = A, E, F
         self.symmetric = symmetric
         n, m = F.shape
-        self._V, self._AV, self._EV, self._Qm = (_Columns(n) for _ in range(4))
+        self._V, self._Qm = _Columns(n), _Columns(n)
         self.Ar = np.zeros((0, 0))
         self.Er = np.zeros((0, 0))
         self.Fr = np.zeros((0, m))
@@ -434,14 +434,6 @@ class _RationalBasis:
     @property
     def V(self) -> np.ndarray:
         return self._V.a
-
-    @property
-    def AV(self) -> np.ndarray:
-        return self._AV.a
-
-    @property
-    def EV(self) -> np.ndarray:
-        return self._EV.a
 
     def _extend_qr(self, Y: np.ndarray) -> list[int]:
         """Extend ``M = Qm Rm`` by the columns ``Y``; return their column indices in ``M``.
@@ -483,12 +475,13 @@ class _RationalBasis:
             Q = _orth(Q - self.V @ (self.V.T @ Q))
             EQ, AQ = self.E @ Q, self.A @ Q
             # the projected pencil grows by a border: O(n k) per new column
-            self.Ar = np.block([[self.Ar, self.V.T @ AQ], [Q.T @ self.AV, Q.T @ AQ]])
-            self.Er = np.block([[self.Er, self.V.T @ EQ], [Q.T @ self.EV, Q.T @ EQ]])
+            # the lower border Q^T A V as (A^T Q)^T V: a sparse product instead of keeping
+            # A V and E V (n x k each) for it
+            ATQ, ETQ = self.A.T @ Q, self.E.T @ Q
+            self.Ar = np.block([[self.Ar, self.V.T @ AQ], [ATQ.T @ self.V, Q.T @ AQ]])
+            self.Er = np.block([[self.Er, self.V.T @ EQ], [ETQ.T @ self.V, Q.T @ EQ]])
             self.Fr = np.vstack([self.Fr, Q.T @ self.F])
             self._V.append(Q)
-            self._AV.append(AQ)
-            self._EV.append(EQ)
             self.idx_e += self._extend_qr(EQ)
             self.idx_a += self._extend_qr(AQ)
         return Q.shape[1]
