@@ -384,11 +384,11 @@ def sparse_flutter(
 
     coupled = _aero_states(wing)
 
-    def eig(V: float) -> np.ndarray:
+    def _eig(V: float) -> np.ndarray:
         """The coupled eigenvalues near the targets at ``V``, each once, with conjugates."""
         g = wing.sparse_state_space(V, rho, damping=damping, zeta=zeta)
         k = min(per_mode, g.n - 2)
         ev = np.concatenate([_coupled_near(g, s, k, coupled) for s in targets])
         return _merge(np.concatenate([ev, ev.conj()]))
 
-    return _sweep(eig, speeds, divergence_sign=_root_sign)
+    return _sweep(_eig, speeds, divergence_sign=_root_sign)
