@@ -169,3 +169,28 @@ def test_no_dense_n_by_n_on_the_lowrank_path():
     w = np.logspace(-2, 2, 7)
     err = np.max(_sigma_max(g.freqresp(w) - rom.freqresp(w)))
     assert err <= bal.error_bound(10)
+
+
+def test_no_dense_n_by_n_on_the_flbt_quadrature_path():
+    """Band Gramians by quadrature, n = 20000 (an n x n array: 3.2 GB): n x k arrays only.
+
+    The peak is the two factors (n x 2m per node), their per-panel pieces and the
+    balancing products: a few times the factors, not an n x n array.
+    """
+    g = _chain(20_000)
+    band = (0.0, 2.0)
+    tracemalloc.start()
+    try:
+        bal = wr.Balancer(g, "flbt", band, solver="lowrank")
+        rom = bal.reduce(12)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    lr = bal.lowrank
+    assert lr.controllability.converged and lr.observability.converged
+    factors = lr.controllability.Z.nbytes + lr.observability.Z.nbytes
+    assert peak < 3 * factors, f"peak {peak / 1e6:.0f} MB, factors {factors / 1e6:.0f} MB"
+    assert peak < 0.2 * 8 * g.n**2, f"peak traced allocation {peak / 1e6:.0f} MB"
+    w = np.linspace(*band, 5)
+    err = np.max(_sigma_max(g.freqresp(w) - rom.freqresp(w)))
+    assert err <= 1e-3 * np.max(_sigma_max(g.freqresp(w)))
