@@ -223,6 +223,9 @@ def test_band_gramians_bad_input():
     g = _random_descriptor(n=20)
     with pytest.raises(WingromError, match=r"^band: the quadrature Gramians need finite"):
         band_gramians(g, [(1.0, np.inf)])
+    zero = SparseStateSpace(g.A, np.zeros((g.n, 1)), g.C, E=g.E)
+    with pytest.raises(WingromError, match=r"^sys.B: the band Gramian is zero"):
+        band_gramians(zero, [(0.0, 1.0)])
     with pytest.warns(ConvergenceWarning, match=r"relative error estimate \S+ > tol=1e-14"):
         band_gramians(g, [(0.0, 50.0)], tol=1e-14, max_nodes=200)
 

@@ -821,7 +821,8 @@ def band_gramians(
     Raises
     ------
     WingromError
-        For an infinite band edge (use ``bt``: the Gramian of the whole axis).
+        For an infinite band edge (use ``bt``: the Gramian of the whole axis), or a
+        zero ``B`` or ``C``.
 
     Warns
     -----
@@ -875,6 +876,9 @@ def band_gramians(
         return [np.hstack([f[i] for f, _ in leaves.values()]) for i in range(k)]
 
     norms = [_top_eig(Z) for Z in _factors()]
+    for nm, nrm in zip(("sys.B", "sys.C"), norms, strict=True):
+        if not nrm > 0:
+            raise WingromError(f"{nm}: the band Gramian is zero (zero {nm[-1]} or no band)")
     err = [sum(e[i] for _, e in leaves.values()) / norms[i] for i in range(k)]
     # a panel whose halving no longer halves its error estimate while that is already at
     # 1e-6 of the Gramian sees rounding (the badly scaled 500-section wing: solves good to
