@@ -34,6 +34,7 @@ low-rank approximations. SIAM J. Sci. Comput. 38(1), A471-A499.
 
 from __future__ import annotations
 
+import itertools
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -364,6 +365,13 @@ def lradi(
 
 
 # --------------------------------------------------------------- frequency-limited
+def _is_symmetric(M) -> bool:
+    """Whether the sparse matrix ``M`` equals its transpose exactly."""
+    D = (M - M.T).tocsr()
+    D.eliminate_zeros()
+    return D.nnz == 0
+
+
 def _finite_edges(bands: Sequence[Band]) -> tuple[list[tuple[float, float]], float]:
     """Finite nonzero band edges with their signs, and the coefficient of ``S(inf) = I/2``."""
     edges, half = [], 0.0
@@ -382,7 +390,7 @@ class _Columns:
     """An ``n x k`` array grown by appending columns (capacity doubling, no copies)."""
 
     def __init__(self, n: int, cap: int = 64) -> None:
-        self._buf = np.zeros((n, cap), order="F")
+        self._buf = np.empty((n, cap), order="F")
         self.k = 0
 
     @property
@@ -392,7 +400,7 @@ class _Columns:
     def append(self, X: np.ndarray) -> None:
         need = self.k + X.shape[1]
         if need > self._buf.shape[1]:
-            buf = np.zeros((self._buf.shape[0], max(need, 2 * self._buf.shape[1])), order="F")
+            buf = np.empty((self._buf.shape[0], max(need, 2 * self._buf.shape[1])), order="F")
             buf[:, : self.k] = self.a
             self._buf = buf
         self._buf[:, self.k : need] = X
@@ -400,7 +408,7 @@ class _Columns:
 
 
 class _RationalBasis:
-    """Orthonormal basis ``V`` of a real rational Krylov space with ``A V``, ``E V`` kept.
+    """Orthonormal basis ``V`` of a real rational Krylov space and the QR of ``[F, E V, A V]``.
 
     A QR factorisation of ``M = [F, E V, A V]``, extended column block by column block
     (``O(n k)`` per new column), gives the residual of the projected resolvent at any
@@ -409,10 +417,11 @@ class _RationalBasis:
     that instead of a second projection floors the residual at ~1e-10 on the rail.)
     """
 
-    def __init__(self, A, E, F: np.ndarray) -> None:
+    def __init__(self, A, E, F: np.ndarray, symmetric: bool = False) -> None:
         self.A, self.E, self.F = A, E, F
+        self.symmetric = symmetric
         n, m = F.shape
-        self._V, self._AV, self._EV, self._Qm = (_Columns(n) for _ in range(4))
+        self._V, self._Qm = _Columns(n), _Columns(n)
         self.Ar = np.zeros((0, 0))
         self.Er = np.zeros((0, 0))
         self.Fr = np.zeros((0, m))
@@ -425,14 +434,6 @@ class _RationalBasis:
     @property
     def V(self) -> np.ndarray:
         return self._V.a
-
-    @property
-    def AV(self) -> np.ndarray:
-        return self._AV.a
-
-    @property
-    def EV(self) -> np.ndarray:
-        return self._EV.a
 
     def _extend_qr(self, Y: np.ndarray) -> list[int]:
         """Extend ``M = Qm Rm`` by the columns ``Y``; return their column indices in ``M``.
@@ -474,15 +475,19 @@ class _RationalBasis:
             Q = _orth(Q - self.V @ (self.V.T @ Q))
             EQ, AQ = self.E @ Q, self.A @ Q
             # the projected pencil grows by a border: O(n k) per new column
-            self.Ar = np.block([[self.Ar, self.V.T @ AQ], [Q.T @ self.AV, Q.T @ AQ]])
-            self.Er = np.block([[self.Er, self.V.T @ EQ], [Q.T @ self.EV, Q.T @ EQ]])
+            # the lower border Q^T A V as (A^T Q)^T V: a sparse product instead of keeping
+            # A V and E V (n x k each) for it
+            ATQ, ETQ = self.A.T @ Q, self.E.T @ Q
+            self.Ar = np.block([[self.Ar, self.V.T @ AQ], [ATQ.T @ self.V, Q.T @ AQ]])
+            self.Er = np.block([[self.Er, self.V.T @ EQ], [ETQ.T @ self.V, Q.T @ EQ]])
             self.Fr = np.vstack([self.Fr, Q.T @ self.F])
             self._V.append(Q)
-            self._AV.append(AQ)
-            self._EV.append(EQ)
             self.idx_e += self._extend_qr(EQ)
             self.idx_a += self._extend_qr(AQ)
         return Q.shape[1]
+
+    def _symmetric_solves(self, nus: np.ndarray) -> np.ndarray | None:
+        return _symmetric_solves_impl(self.Ar, self.Er, self.Fr, nus)
 
     def projected(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return self.Ar, self.Er, self.Fr
@@ -494,26 +499,48 @@ class _RationalBasis:
         solve each).
         """
         m = self.F.shape[1]
-        try:
-            At = np.linalg.solve(self.Er, self.Ar)
-            T, Z = sla.schur(At, output="complex", check_finite=False)
-        except (np.linalg.LinAlgError, ValueError):
-            return np.full(nus.size, np.inf)
-        G = Z.conj().T @ np.linalg.solve(self.Er, self.Fr)
-        k, N = T.shape[0], nus.size
-        Wt = np.empty((k, m, N), dtype=complex)
-        K = -T
-        d = np.diag(T).copy()
-        idx = np.arange(k)
-        for i, nu in enumerate(nus):
-            K[idx, idx] = 1j * nu - d
-            Wt[:, :, i] = sla.solve_triangular(K, G, check_finite=False)
-        # all points at once: r = (j nu R_E - R_A) y - R_F with y = Z w, as two GEMMs
-        Y = Z @ Wt.reshape(k, m * N)
+        k, N = self.Ar.shape[0], nus.size
+        Y = self._symmetric_solves(nus) if self.symmetric else None
+        if Y is None:
+            try:
+                At = np.linalg.solve(self.Er, self.Ar)
+                T, Z = sla.schur(At, output="complex", check_finite=False)
+            except (np.linalg.LinAlgError, ValueError):
+                return np.full(nus.size, np.inf)
+            G = Z.conj().T @ np.linalg.solve(self.Er, self.Fr)
+            Wt = np.empty((k, m, N), dtype=complex)
+            K = -T
+            d = np.diag(T).copy()
+            idx = np.arange(k)
+            for i, nu in enumerate(nus):
+                K[idx, idx] = 1j * nu - d
+                Wt[:, :, i] = sla.solve_triangular(K, G, check_finite=False)
+            # all points at once: r = (j nu R_E - R_A) y - R_F with y = Z w, as two GEMMs
+            Y = Z @ Wt.reshape(k, m * N)
         PE = (self.Rm[:, self.idx_e] @ Y).reshape(-1, m, N)
         PA = (self.Rm[:, self.idx_a] @ Y).reshape(-1, m, N)
         R = PE * (1j * nus)[None, None, :] - PA - self.Rm[:, :m, None]
         return np.sqrt(np.sum(np.abs(R) ** 2, axis=(0, 1))) / self.fnorm
+
+
+def _symmetric_solves_impl(
+    Ar: np.ndarray, Er: np.ndarray, Fr: np.ndarray, nus: np.ndarray
+) -> np.ndarray | None:
+    """``y(nu) = (j nu E_r - A_r)^{-1} F_r`` for all ``nu`` from ``A_r X = E_r X Lambda``.
+
+    For symmetric ``A`` and symmetric positive definite ``E`` (a rail, a heat model) the
+    projected pencil is too; with ``X^T E_r X = I``, ``y = X (j nu - Lambda)^{-1} X^T F_r``:
+    one symmetric eigenproblem instead of a complex Schur form and a triangular solve per
+    point. ``None`` if ``E_r`` is not positive definite (then the Schur path is taken).
+    """
+    try:
+        lam, X = sla.eigh(Ar, Er, check_finite=False)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    k, m = Fr.shape
+    G = X.T @ Fr
+    W = G[:, :, None] / (1j * nus[None, None, :] - lam[:, None, None])
+    return X @ W.reshape(k, m * nus.size)
 
 
 def _peaks(r: np.ndarray, k: int) -> list[int]:
@@ -661,8 +688,10 @@ def band_factors(
             ]
         )
     )
-    bb = _RationalBasis(A, E, B)
-    bc = _RationalBasis(A.T.tocsc(), E.T.tocsc(), CT)
+    # symmetric A and E (rails, heat models): the projected residuals by eigh
+    sym = _is_symmetric(A) and _is_symmetric(E)
+    bb = _RationalBasis(A, E, B, sym)
+    bc = _RationalBasis(A.T.tocsc(), E.T.tocsc(), CT, sym)
     nodes = [0.0, 0.1 * wmax, wmax]  # a first batch without residuals: fewer rounds
     worst = np.inf
     stuck = 0
@@ -708,3 +737,214 @@ def band_factors(
     FB, FC, nev = _quadrature_band(sys, edges, B, CT, tol=max(tol, 1e-12))
     info.update(method="quadrature", evaluations=nev)
     return SB + FB, SC + E.T @ FC, info
+
+
+# ------------------------------------------------------- band Gramians by quadrature
+
+#: Gauss-Legendre rule of each quadrature panel.
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
+
+
+def _panel_factors(
+    sys: SparseStateSpace, lo: float, hi: float, rhs: Sequence[np.ndarray], trans: Sequence[bool]
+) -> list[np.ndarray]:
+    """``Z`` with ``Z Z^T`` the Gauss rule of ``(1/pi) int_lo^hi Re x x^H d nu`` per side.
+
+    ``x = (j nu E - A)^{-1} F`` (``trans``: ``(j nu E - A)^{-T} F``, whose conjugate is
+    the observability integrand); one sparse LU per node serves every side.
+    """
+    E, A = sys.E_or_identity, sys.A
+    out: list[list[np.ndarray]] = [[] for _ in rhs]
+    for x, w in zip(
+        0.5 * (hi + lo) + 0.5 * (hi - lo) * _GL_X, 0.5 * (hi - lo) * _GL_W, strict=True
+    ):
+        lu = sparse_lu((1j * x) * E - A, "sys.A", f"j nu E - A at nu={x:.6g}")
+        c = np.sqrt(w / np.pi)
+        for i, (F, tr) in enumerate(zip(rhs, trans, strict=True)):
+            X = lu.solve(F.astype(complex), trans="T" if tr else "N")
+            out[i] += [c * X.real, c * X.imag]
+    return [np.hstack(o) for o in out]
+
+
+def _gram_norm(Z: np.ndarray, signs: np.ndarray | None = None) -> float:
+    """``||Z diag(signs) Z^T||_2`` from a QR factorisation of ``Z`` (``O(n k^2)``)."""
+    if Z.shape[1] == 0:
+        return 0.0
+    R = np.linalg.qr(Z, mode="r")
+    S = R * signs[None, :] @ R.T if signs is not None else R @ R.T
+    return float(np.max(np.abs(np.linalg.eigvalsh(S))))
+
+
+def band_gramians(
+    sys: SparseStateSpace,
+    bands: Sequence[Band],
+    *,
+    tol: float = 1e-8,
+    max_nodes: int = 2000,
+) -> tuple[ADIResult, ADIResult, dict[str, float]]:
+    """Low-rank factors of the frequency-limited Gramians by adaptive quadrature.
+
+    ``P_Omega = (1/2 pi) int_Omega x x^H d nu`` with ``x = (j nu E - A)^{-1} B`` over the
+    bands and their mirror images, i.e. ``(1/pi) int Re(x x^H)``, and
+    ``Q_Omega`` (in the convention of :func:`lradi`, ``Zo^T E Zc`` giving the HSVs) with
+    ``(j nu E - A)^{-H} C^T``: an 8-point Gauss rule per panel gives ``Z = [sqrt(w_k /
+    pi) Re x_k, sqrt(w_k / pi) Im x_k]``, positive semidefinite by construction, with
+    no Lyapunov equation and no projected pencil (which is what makes it work on the
+    lightly damped, strongly non-normal wing, where ADI stalls and Galerkin projections
+    turn unstable). Panels are halved where ``||Z_p Z_p^T - Z_l Z_l^T - Z_r Z_r^T||_2``
+    (the panel against its two halves, exact by a QR factorisation) is largest, until
+    the sum over the panels, relative to ``||P_Omega||_2`` (``||Q_Omega||_2``), is at
+    most ``tol``; each node's sparse LU serves both Gramians. A panel whose halving
+    does not halve an error estimate already below ``1e-6`` of the Gramian is at the
+    rounding floor of the solves and is not refined further (a warning then states the
+    estimate reached).
+
+    Parameters
+    ----------
+    sys : SparseStateSpace
+        Stable system.
+    bands : list of (w1, w2)
+        Validated finite bands (rad/s).
+    tol : float
+        Relative error estimate (2-norm) of each Gramian.
+    max_nodes : int
+        Most quadrature nodes (one sparse complex LU each).
+
+    Returns
+    -------
+    controllability, observability : ADIResult
+        ``Z`` factors; ``residual`` holds the relative error estimate, ``iterations``
+        the number of nodes, ``shifts`` the panel edges.
+    info : dict
+        ``nodes``, ``panels``.
+
+    Raises
+    ------
+    WingromError
+        For an infinite band edge (use ``bt``: the Gramian of the whole axis), or a
+        zero ``B`` or ``C``.
+
+    Warns
+    -----
+    ConvergenceWarning
+        When ``max_nodes`` is reached above ``tol``.
+
+    References
+    ----------
+    Gawronski, W. and Juang, J.-N. (1990) Model reduction in limited time and frequency
+    intervals. Int. J. Syst. Sci. 21(2), 349-376 (the band-limited Gramians).
+
+    Examples
+    --------
+    >>> import numpy as np, scipy.sparse as sp
+    >>> g = SparseStateSpace(sp.diags([-1.0]), [[1.0]], [[1.0]])
+    >>> rc, ro, info = band_gramians(g, [(0.0, 2.0)])
+    >>> round(float((rc.Z @ rc.Z.T)[0, 0]), 10), round(float(np.arctan(2.0) / np.pi), 10)
+    (0.3524163823, 0.3524163823)
+    """
+    tol = positive_float(tol, "tol")
+    max_nodes = integer(max_nodes, "max_nodes", low=8)
+    if any(np.isinf(w2) for _, w2 in bands):
+        raise WingromError(
+            "band: the quadrature Gramians need finite bands; for the whole axis use 'bt'"
+        )
+    rhs = [np.asarray(sys.B, dtype=float), np.ascontiguousarray(sys.C.T, dtype=float)]
+    trans = [False, True]
+    k = len(rhs)
+
+    def _halves(lo: float, hi: float) -> tuple[list[np.ndarray], list[np.ndarray]]:
+        """The Gauss factors of the two halves of ``[lo, hi]``."""
+        mid = 0.5 * (lo + hi)
+        return _panel_factors(sys, lo, mid, rhs, trans), _panel_factors(sys, mid, hi, rhs, trans)
+
+    # leaf panels: (lo, hi) -> (factors of the two halves, error estimate per side)
+    leaves: dict[tuple[float, float], tuple[list[np.ndarray], list[float]]] = {}
+    nodes = 0
+    for w1, w2 in bands:
+        edges = np.linspace(w1, w2, 9)
+        for lo, hi in itertools.pairwise(edges):
+            whole = _panel_factors(sys, lo, hi, rhs, trans)
+            left, right = _halves(lo, hi)
+            nodes += 24
+            leaves[(lo, hi)] = (
+                [np.hstack([a, b]) for a, b in zip(left, right, strict=True)],
+                [_split_error(whole[i], left[i], right[i]) for i in range(k)],
+            )
+
+    def _factors() -> list[np.ndarray]:
+        """The accepted (finer) factors of all leaf panels, per Gramian."""
+        return [np.hstack([f[i] for f, _ in leaves.values()]) for i in range(k)]
+
+    norms = [_top_eig(Z) for Z in _factors()]
+    for nm, nrm in zip(("sys.B", "sys.C"), norms, strict=True):
+        if not nrm > 0:
+            raise WingromError(f"{nm}: the band Gramian is zero (zero {nm[-1]} or no band)")
+    err = [sum(e[i] for _, e in leaves.values()) / norms[i] for i in range(k)]
+    # a panel whose halving no longer halves its error estimate while that is already at
+    # 1e-6 of the Gramian sees rounding (the badly scaled 500-section wing: solves good to
+    # ~1e-8), not an unresolved peak: it is not refined further
+    floor: set[tuple[tuple[float, float], int]] = set()
+
+    def _open_sides() -> list[int]:
+        """Gramians above ``tol`` with a panel left to refine."""
+        return [i for i in range(k) if err[i] > tol and any((p, i) not in floor for p in leaves)]
+
+    while _open_sides() and nodes + 32 <= max_nodes:
+        side = max(_open_sides(), key=lambda i: err[i])
+        key = max((p for p in leaves if (p, side) not in floor), key=lambda p: leaves[p][1][side])
+        (lo, hi), (fine, parent) = key, leaves.pop(key)
+        mid = 0.5 * (lo + hi)
+        children = []
+        for a, b in ((lo, mid), (mid, hi)):
+            # the accepted half of the parent is the coarse rule of the new panel
+            coarse = [f[:, : f.shape[1] // 2] if a == lo else f[:, f.shape[1] // 2 :] for f in fine]
+            left, right = _halves(a, b)
+            nodes += 16
+            leaves[(a, b)] = (
+                [np.hstack([u, v]) for u, v in zip(left, right, strict=True)],
+                [_split_error(coarse[i], left[i], right[i]) for i in range(k)],
+            )
+            children.append((a, b))
+        for i in range(k):
+            now = sum(leaves[c][1][i] for c in children)
+            if ((key, i) in floor or parent[i] <= 1e-6 * norms[i]) and now > 0.5 * parent[i]:
+                floor.update((c, i) for c in children)
+        if len(leaves) % 16 == 0:
+            norms = [_top_eig(Z) for Z in _factors()]
+        err = [sum(e[i] for _, e in leaves.values()) / norms[i] for i in range(k)]
+    Zs = _factors()
+    if max(err) > tol:
+        warnings.warn(
+            f"band Gramians: relative error estimate {max(err):.3g} > tol={tol:g} after "
+            f"{nodes} quadrature nodes ({'rounding floor of the solves' if floor else 'max_nodes'}"
+            "); the factors are accurate only to about that (raise max_nodes, or scale the "
+            "model)",
+            ConvergenceWarning,
+            stacklevel=2,
+        )
+    edges = np.array(sorted({e for p in leaves for e in p}))
+    out = [ADIResult(Zs[i], float(err[i]), nodes, err[i] <= tol, edges) for i in range(k)]
+    return out[0], out[1], {"nodes": nodes, "panels": len(leaves)}
+
+
+def _top_eig(Z: np.ndarray) -> float:
+    """``||Z Z^T||_2`` by power iteration on ``Z^T Z`` (to 1e-3: it scales a tolerance)."""
+    v = np.ones(Z.shape[1])
+    lam = new = 0.0
+    for _ in range(100):
+        w = Z.T @ (Z @ v)
+        new = float(np.linalg.norm(w))
+        if new == 0.0:
+            return 0.0
+        v = w / new
+        if abs(new - lam) <= 1e-3 * new:
+            break
+        lam = new
+    return new
+
+
+def _split_error(whole: np.ndarray, left: np.ndarray, right: np.ndarray) -> float:
+    """``||W W^T - L L^T - R R^T||_2``: a panel's Gauss rule against its two halves'."""
+    Z = np.hstack([whole, left, right])
+    signs = np.r_[np.ones(whole.shape[1]), -np.ones(left.shape[1] + right.shape[1])]
+    return _gram_norm(Z, signs)

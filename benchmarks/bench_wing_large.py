@@ -1,0 +1,247 @@
+"""The large sparse wing (issue 14, item 4): sparse flutter and the low-rank reduction.
+
+1. 40 sections (560 states): the flutter speed by the sparse path
+   (:func:`wingrom.aero.flutter.sparse_flutter`, shift-invert eigenvalues near the lowest
+   structural modes) against the dense path (:func:`wingrom.aero.flutter`, all
+   eigenvalues of ``E^{-1} A`` by LAPACK), same sweep, same run; the ratio of times.
+2. 500 sections (7000 states): assembly as a sparse descriptor system and its flutter
+   speed by the sparse path (the dense path is not run: 7000 x 7000 eigenvalue problems
+   at every airspeed).
+3. The low-rank reduction of the wing: one gust input per gust profile (a
+   spanwise-uniform vertical gust, the sum of the per-section gust columns) and the tip
+   heave output, ``V = 40`` m/s, Asjes damping 2 %. LR-ADI (``bt``/``mflmr``) stalls on
+   it (residuals and steps recorded); the low-rank ``flbt`` in 0-150 Hz (band Gramians
+   by quadrature) reduces it. Reference in the same run: the dense ``flbt`` at 13
+   sections (the dense path overflows on 40: ``E^{-1} A`` has entries up to 1e12). On
+   500 sections: the time of ``Balancer(..., solver="lowrank")`` and ROM errors in band
+   at 60 frequencies against sparse solves of the full model, stability of orders 1-14.
+
+One BLAS thread (threadpoolctl). Writes benchmarks/results/wing_large.json.
+Run: ``python benchmarks/bench_wing_large.py`` (about 5-10 minutes on this machine).
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "benchmarks" / "results" / "wing_large.json"
+SPEEDS_40 = np.linspace(40.0, 100.0, 13)
+SPEEDS_500 = np.linspace(50.0, 90.0, 9)
+V_REDUCE = 40.0  # m/s, below flutter (68.8 m/s)
+
+
+def _flutter_40() -> dict:
+    from wingrom import aero
+    from wingrom.aero.flutter import sparse_flutter
+
+    wing = aero.Wing.paper(n_sections=40)
+    t = time.perf_counter()
+    dense = aero.flutter(wing, speeds=SPEEDS_40, damping="asjes", zeta=0.0)
+    t_dense = time.perf_counter() - t
+    t = time.perf_counter()
+    sparse = sparse_flutter(wing, speeds=SPEEDS_40, zeta=0.0)
+    t_sparse = time.perf_counter() - t
+    return {
+        "sections": 40,
+        "states": 14 * 40,
+        "speeds": SPEEDS_40.tolist(),
+        "dense_speed": dense.speed,
+        "sparse_speed": sparse.speed,
+        "rel_difference": abs(sparse.speed - dense.speed) / dense.speed,
+        "dense_frequency": dense.frequency,
+        "sparse_frequency": sparse.frequency,
+        "dense_s": t_dense,
+        "sparse_s": t_sparse,
+        "sparse_over_dense_time": t_sparse / t_dense,
+    }
+
+
+def _flutter_500() -> tuple[dict, object]:
+    from wingrom import aero
+    from wingrom.aero.flutter import sparse_flutter
+
+    t = time.perf_counter()
+    wing = aero.Wing.paper(n_sections=500)
+    t_wing = time.perf_counter() - t
+    t = time.perf_counter()
+    g = wing.sparse_state_space(V_REDUCE, damping="asjes", zeta=0.02)
+    t_asm = time.perf_counter() - t
+    t = time.perf_counter()
+    res = sparse_flutter(wing, speeds=SPEEDS_500, zeta=0.0)
+    t_fl = time.perf_counter() - t
+    out = {
+        "sections": 500,
+        "states": g.n,
+        "nnz_A": int(g.A.nnz),
+        "nnz_E": int(g.E.nnz),
+        "wing_build_s": t_wing,
+        "sparse_assembly_s": t_asm,
+        "speeds": SPEEDS_500.tolist(),
+        "sparse_speed": res.speed,
+        "sparse_frequency": res.frequency,
+        "sparse_flutter_s": t_fl,
+    }
+    return out, wing
+
+
+def _lowrank(wing, sections: int) -> dict:
+    from wingrom.lti.lowrank import lradi
+
+    g1 = _gust_profile(wing)
+    t = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            rc, ro = lradi(g1, [g1.B, g1.C.T], [False, True], max_iter=300, compression=False)
+            out = {
+                "residual_c": rc.residual,
+                "residual_o": ro.residual,
+                "iterations_c": rc.iterations,
+                "iterations_o": ro.iterations,
+                "converged": bool(rc.converged and ro.converged),
+            }
+        except Exception as exc:  # the benchmark records what failed
+            out = {"error": f"{type(exc).__name__}: {exc}", "converged": False}
+    out.update(
+        sections=sections,
+        states=g1.n,
+        inputs="one spanwise-uniform gust (gust='uniform': the sum of the section columns)",
+        outputs="tip_heave",
+        V=V_REDUCE,
+        seconds=time.perf_counter() - t,
+        warnings=[str(w.message) for w in caught],
+    )
+    return out
+
+
+WING_BAND = (0.0, 2 * np.pi * 150.0)  # rad/s
+
+
+def _gust_profile(wing):
+    return wing.sparse_state_space(V_REDUCE, damping="asjes", zeta=0.02, gust="uniform")
+
+
+def _flbt(wing, sections: int, dense_reference: bool) -> dict:
+    import wingrom as wr
+
+    g = _gust_profile(wing)
+    t = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        bal = wr.Balancer(g, "flbt", WING_BAND, solver="lowrank")
+    t_lr = time.perf_counter() - t
+    info = bal.lowrank
+    out = {
+        "sections": sections,
+        "states": g.n,
+        "band_rad_s": list(WING_BAND),
+        "lowrank_s": t_lr,
+        "nodes": info.band["nodes"],
+        "error_estimate_c": info.controllability.residual,
+        "error_estimate_o": info.observability.residual,
+        "nreliable": info.nreliable,
+        "nmin": bal.nmin,
+        "hsv_rel": (bal.hsv / bal.hsv[0]).tolist(),
+        "warnings": [str(w.message) for w in caught],
+    }
+    w = np.linspace(*WING_BAND, 60)
+    t = time.perf_counter()
+    G = g.freqresp(w)
+    out["full_freqresp_60_s"] = time.perf_counter() - t
+    gmax = float(np.max(np.abs(G)))
+    rows = []
+    for r in range(1, min(14, bal.nmin) + 1):
+        for elim in ("truncate", "spa"):
+            rom = bal.reduce(r, elimination=elim)
+            err = float(np.max(np.abs(G - rom.freqresp(w)))) / gmax
+            rows.append(
+                {
+                    "order": r,
+                    "elimination": elim,
+                    "stable": bool(rom.is_stable()),
+                    "inband_rel_error": err,
+                }
+            )
+    out["roms"] = rows
+    if dense_reference:
+        t = time.perf_counter()
+        de = wr.Balancer(g.to_dense(), "flbt", WING_BAND)
+        out["dense_s"] = time.perf_counter() - t
+        k = info.nreliable
+        out["hsv_max_rel_diff_reliable"] = float(
+            np.max(np.abs(bal.hsv[:k] - de.hsv[:k]) / de.hsv[:k])
+        )
+        out["rom8_lowrank_vs_dense"] = (
+            float(np.max(np.abs(bal.reduce(8).freqresp(w) - de.reduce(8).freqresp(w)))) / gmax
+        )
+    return out
+
+
+def main() -> None:
+    from threadpoolctl import threadpool_limits
+
+    from wingrom import aero
+    from wingrom.lti._files import write_text
+
+    with threadpool_limits(limits=1):
+        f40 = _flutter_40()
+        print(
+            f"40 sections: flutter dense {f40['dense_speed']:.10g} m/s ({f40['dense_s']:.1f} s), "
+            f"sparse {f40['sparse_speed']:.10g} m/s ({f40['sparse_s']:.1f} s), rel diff "
+            f"{f40['rel_difference']:.2e}, time ratio sparse/dense "
+            f"{f40['sparse_over_dense_time']:.2f}"
+        )
+        f500, wing500 = _flutter_500()
+        print(
+            f"500 sections: n = {f500['states']}, wing {f500['wing_build_s']:.1f} s, assembly "
+            f"{f500['sparse_assembly_s']:.2f} s, flutter {f500['sparse_speed']:.8g} m/s at "
+            f"{f500['sparse_frequency']:.6g} rad/s in {f500['sparse_flutter_s']:.1f} s"
+        )
+        lr = [_lowrank(aero.Wing.paper(n_sections=40), 40), _lowrank(wing500, 500)]
+        fl = [
+            _flbt(aero.Wing.paper(n_sections=13), 13, True),
+            _flbt(aero.Wing.paper(n_sections=40), 40, False),
+            _flbt(wing500, 500, False),
+        ]
+        for r in fl:
+            best = min(x["inband_rel_error"] for x in r["roms"] if x["order"] <= 8)
+            print(
+                f"flbt {r['sections']} sections (n = {r['states']}): "
+                f"low-rank {r['lowrank_s']:.1f} s"
+                + (f", dense {r['dense_s']:.2f} s" if "dense_s" in r else "")
+                + f", {r['nodes']} nodes, error estimates {r['error_estimate_c']:.2g} / "
+                f"{r['error_estimate_o']:.2g}, best in-band error (orders <= 8) {best:.2e}"
+            )
+        for r in lr:
+            print(
+                f"LR-ADI {r['sections']} sections: "
+                + (
+                    r["error"]
+                    if "error" in r
+                    else f"residuals {r['residual_c']:.3g} / {r['residual_o']:.3g} after "
+                    f"{r['iterations_c']} / {r['iterations_o']} steps"
+                )
+                + f", {r['seconds']:.1f} s"
+            )
+    result = {
+        "machine": platform.platform(),
+        "date": time.strftime("%Y-%m-%d"),
+        "blas_threads": 1,
+        "flutter_40": f40,
+        "flutter_500": f500,
+        "lowrank_gramians_adi": lr,
+        "flbt_lowrank": fl,
+    }
+    write_text(OUT, json.dumps(result, indent=2, default=float) + "\n")
+    print(f"wrote {OUT}")
+
+
+if __name__ == "__main__":
+    main()
