@@ -70,3 +70,24 @@ def test_bad_inputs():
         simulate(sys, np.ones((10, 2)), -0.1)
     with pytest.raises(wr.ShapeError, match="x0"):
         simulate(sys, np.ones((10, 2)), 0.1, x0=np.ones(3))
+
+
+@pytest.mark.parametrize("wdt", [0.3, np.pi - 1e-3, np.pi + 1e-3])
+def test_pairs_near_nyquist_and_non_normal_blocks_match_dlsim(wdt):
+    # complex pairs whose sampled 2x2 blocks have (nearly) real eigenvalues at w dt ~ pi,
+    # a strongly non-normal pair (off-diagonals 1e3 apart) and real poles, coupled
+    dt, w = 0.01, wdt / 0.01
+    rng = np.random.default_rng(3)
+    A = np.zeros((7, 7))
+    A[:2, :2] = [[-0.5, w], [-w, -0.5]]
+    A[2:4, 2:4] = [[-1.0, 30.0 * w], [-w / 30.0, -1.0]]
+    A[4:, 4:] = np.diag([-3.0, -40.0, -0.2])
+    A += np.triu(rng.standard_normal((7, 7)), 1)
+    Q = np.linalg.qr(rng.standard_normal((7, 7)))[0]
+    sys = wr.StateSpace(Q @ A @ Q.T, rng.standard_normal((7, 3)), rng.standard_normal((2, 7)))
+    u = rng.standard_normal((600, 3))
+    x0 = rng.standard_normal(7)
+    y, x = simulate(sys, u, dt, x0, return_states=True)
+    yr, xr = _dlsim(sys, u, dt, x0)
+    assert np.max(np.abs(y - yr)) <= 1e-10 * np.max(np.abs(yr))
+    assert np.max(np.abs(x - xr)) <= 1e-10 * np.max(np.abs(xr))

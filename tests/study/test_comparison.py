@@ -338,3 +338,30 @@ def test_report_explains_its_tables_and_rests_whiteness_on_ljung_box(small_study
     assert row["ljung_q"] == pytest.approx(q, rel=1e-8)
     assert set(series.files) >= {"modal/t", "modal/full/100hz"}
     assert not any("/bt/" in k for k in series.files)  # only what the figures draw
+
+
+def test_error_model_gives_the_full_error_norms_slicot_ab13dd_and_lu():
+    """The study's error norms use a minimal realisation of the full model; checked against
+    SLICOT AB13DD (python-control) on the full error system and, in the band, against the
+    full error system's response by dense LU at the peak and on a grid."""
+    control = pytest.importorskip("control")
+    from wingrom.study.comparison import build_model, error_model
+
+    sys = build_model(config.StudyConfig(n_sections=4), "asjes")
+    small = error_model(sys)
+    assert small.n < sys.n  # 56 states, 32 of them numerically minimal
+    band = (0.0, 2 * np.pi * 150.0)
+    for method, r in (("bt", 4), ("mflmr", 10), ("bt", 20)):
+        rom = wr.reduce(sys, r, method, band=band if method == "mflmr" else None)
+        ref, _ = control.linfnorm((sys - rom).to_control(), tol=1e-12)  # SLICOT AB13DD
+        assert wr.hinf_norm(small - rom, rtol=1e-10) == pytest.approx(float(ref), rel=1e-9)
+        val, w = wr.hinf_norm(small - rom, band=band, rtol=1e-10, return_frequency=True)
+        err = sys - rom
+
+        def gain(x, err=err):
+            g = err.C @ np.linalg.solve(1j * x * np.eye(err.n) - err.A, err.B) + err.D
+            return float(np.linalg.norm(g, 2))
+
+        assert gain(w) == pytest.approx(val, rel=1e-9)
+        grid = np.linspace(*band, 3001)
+        assert max(gain(x) for x in grid) <= val * (1 + 1e-9)

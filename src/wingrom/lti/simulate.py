@@ -5,14 +5,18 @@ The input is held constant over each sample interval ``dt``; the discrete system
 ``Ad = exp(A dt)`` and ``Bd = int_0^dt exp(A s) ds B`` (the same convention as
 :func:`scipy.signal.cont2discrete` with ``method='zoh'`` and :func:`scipy.signal.dlsim`).
 
-Both the discretisation and the recursion run in the triangular complex Schur basis
-of ``A`` that the system already holds (:attr:`StateSpace.schur`): ``exp`` of a
-triangular matrix is triangular, so the recursion decouples into ``n`` scalar
-first-order filters run by :func:`scipy.signal.lfilter` (compiled, over the whole
-record at once), processed from the last Schur state upwards with the coupling to
-the states below applied as matrix products over the whole record. There is no
-per-time-step Python loop, and the basis change is unitary, so the result equals
-``dlsim`` to round-off.
+:func:`simulate` runs the discretisation and the recursion in the real Schur basis of
+``A`` that the system already holds (:attr:`StateSpace.schur`): ``exp`` of the
+quasi-triangular factor is quasi-triangular with the same 1x1 and 2x2 diagonal blocks,
+so the recursion is solved block by block from the last one upwards, the coupling to
+the states below applied as real matrix products over the whole record. A 1x1 block
+is a real first-order filter, a 2x2 block (a complex pair) two complex ones after a
+unitary 2x2 rotation that triangularises it; :func:`scipy.signal.lfilter` runs each over
+the whole record at once. There is no per-time-step Python loop, every basis change is
+orthogonal or unitary, so the result equals ``dlsim`` to round-off; and the record, the
+states and the products stay real (a complex Schur basis would need four times the
+arithmetic for the input projection and the coupling).
+:func:`discretize` uses the triangular complex Schur form.
 """
 
 from __future__ import annotations
@@ -27,7 +31,7 @@ from ..errors import NonFiniteError, ShapeError, UnstableSystemError
 from ._checks import positive_float, real_matrix
 from .system import StateSpace, as_statespace
 
-_BLOCK = 24  # Schur states per block: the coupling inside a block is applied row by row
+_BLOCK = 24  # Schur states per group: the coupling inside a group is applied block by block
 
 
 def _triangular_zoh(sys: StateSpace, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -43,10 +47,30 @@ def _triangular_zoh(sys: StateSpace, dt: float) -> tuple[np.ndarray, np.ndarray]
     return np.triu(F[:n, :n]), F[:n, n:]
 
 
-def _zoh_checked(sys: StateSpace, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`_triangular_zoh`, with an overflow of ``exp(A dt)`` reported as an error."""
+def _quasi_triangular_zoh(sys: StateSpace, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(E, G)`` with ``E = exp(T dt)`` for the real Schur factor ``T``, and ``G`` likewise.
+
+    ``E`` keeps the diagonal blocks of ``T``: entries below them are set to zero (they
+    are round-off of the exponential of a quasi-triangular matrix).
+    """
+    sf = sys.schur
+    n, m = sys.n, sys.ninputs
+    M = np.zeros((n + m, n + m))
+    M[:n, :n] = sf.T * dt
+    M[:n, n:] = (sf.U.T @ (sys.B / sf.d[:, None])) * dt
+    F = sla.expm(M)
+    E = np.triu(F[:n, :n])
+    sub = np.flatnonzero(np.diag(sf.T, -1) != 0.0)
+    E[sub + 1, sub] = F[sub + 1, sub]
+    return E, F[:n, n:]
+
+
+def _zoh_checked(
+    sys: StateSpace, dt: float, zoh: Any = _triangular_zoh
+) -> tuple[np.ndarray, np.ndarray]:
+    """``zoh(sys, dt)``, with an overflow of ``exp(A dt)`` reported as an error."""
     with np.errstate(over="ignore", invalid="ignore"):
-        E, G = _triangular_zoh(sys, dt)
+        E, G = zoh(sys, dt)
     if not (np.all(np.isfinite(E)) and np.all(np.isfinite(G))):
         raise UnstableSystemError(
             f"dt: exp(A dt) overflows at dt = {dt:g} (max Re of the poles "
@@ -107,7 +131,14 @@ def discretize(sys: StateSpace, dt: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _check_input(sys: StateSpace, u: Any) -> np.ndarray:
-    u = real_matrix(u, "u", ndim=(1, 2))
+    if isinstance(u, np.ndarray) and u.dtype == np.float64 and u.ndim == 2:
+        # Already a real record (the study simulates hundreds of models on one record
+        # of tens of MB): checked in place, not copied. A finite sum means finite
+        # entries; only an overflowing sum needs the entry-wise test.
+        if not (np.isfinite(np.sum(u)) or np.all(np.isfinite(u))):
+            raise NonFiniteError("u: contains NaN or Inf; remove or replace them")
+    else:
+        u = real_matrix(u, "u", ndim=(1, 2))
     if u.ndim == 1:
         if sys.ninputs != 1:
             raise ShapeError(
@@ -192,13 +223,12 @@ def simulate(
     if n == 0:
         return (y, np.zeros((N, 0))) if return_states else y
     sf = sys.schur
-    _, Z = sf.complex_form
-    E, G = _zoh_checked(sys, dt)
+    E, G = _zoh_checked(sys, dt, _quasi_triangular_zoh)
     with np.errstate(over="ignore", invalid="ignore"):  # overflow is reported below
-        W = _schur_states(E, G @ u.T, Z.conj().T @ (x0 / sf.d), N)
-        DZ = Z * sf.d[:, None]
-        y += np.real((sys.C @ DZ) @ W).T
-        x = np.real(DZ @ W).T if return_states else None
+        V = _real_schur_states(E, G @ u.T, sf.U.T @ (x0 / sf.d), N)
+        DU = sf.U * sf.d[:, None]
+        y += ((sys.C @ DU) @ V).T
+        x = (DU @ V).T if return_states else None
     if not np.all(np.isfinite(y)) or (x is not None and not np.all(np.isfinite(x))):
         re = float(sf.eigenvalues.real.max())
         if re < 0:
@@ -211,18 +241,70 @@ def simulate(
     return (y, x) if return_states else y
 
 
-def _schur_states(E: np.ndarray, F: np.ndarray, w0: np.ndarray, N: int) -> np.ndarray:
-    """Schur-basis states ``(n, N)`` of ``w[k+1] = E w[k] + F[:, k]`` from ``w0``."""
+def _first_order(e: complex, r: np.ndarray, w0: complex) -> np.ndarray:
+    """``w[k+1] = e w[k] + r[k]`` from ``w[0] = w0``, over the whole record."""
+    w = np.empty(r.shape[0], dtype=np.result_type(e, r, w0))
+    w[0] = w0
+    if r.shape[0] > 1:
+        w[1:] = ss.lfilter([1.0], [1.0, -e], r[:-1], zi=[e * w0])[0]
+    return w
+
+
+def _pair_rotation(Eb: np.ndarray) -> np.ndarray:
+    """Unitary ``Q`` with ``Q Eb Q^H`` upper triangular, for a real 2x2 ``Eb``.
+
+    Its first row is the conjugate of a unit eigenvector ``(lambda - d, c)`` of
+    ``Eb = [[a, b], [c, d]]`` (the rotation of :func:`scipy.linalg.rsf2csf`).
+    """
+    (a, b), (c, d) = Eb
+    mu = 0.5 * (a + d) + np.sqrt(complex(0.25 * (a - d) ** 2 + b * c)) - d
+    rr = float(np.hypot(abs(mu), abs(c)))
+    if rr == 0.0:  # already triangular
+        return np.eye(2, dtype=complex)
+    cs, sn = mu / rr, c / rr
+    return np.array([[np.conj(cs), sn], [-sn, cs]])
+
+
+def _diagonal_blocks(E: np.ndarray) -> list[tuple[int, int]]:
+    """``(start, stop)`` of the 1x1 and 2x2 diagonal blocks of quasi-triangular ``E``."""
     n = E.shape[0]
-    W = np.empty((n, N), dtype=complex)
-    for hi in range(n, 0, -_BLOCK):
-        lo = max(hi - _BLOCK, 0)
-        if hi < n:  # coupling to every state below the block, as one matrix product
-            F[lo:hi] += E[lo:hi, hi:] @ W[hi:]
-        for i in range(hi - 1, lo - 1, -1):
-            r = F[i] if i + 1 == hi else F[i] + E[i, i + 1 : hi] @ W[i + 1 : hi]
-            e = E[i, i]
-            W[i, 0] = w0[i]
-            if N > 1:
-                W[i, 1:] = ss.lfilter([1.0], [1.0, -e], r[:-1], zi=[e * w0[i]])[0]
-    return W
+    out, i = [], 0
+    while i < n:
+        k = 2 if i + 1 < n and E[i + 1, i] != 0.0 else 1
+        out.append((i, i + k))
+        i += k
+    return out
+
+
+def _real_schur_states(E: np.ndarray, F: np.ndarray, v0: np.ndarray, N: int) -> np.ndarray:
+    """States ``(n, N)`` of ``v[k+1] = E v[k] + F[:, k]`` from ``v0``, quasi-triangular ``E``.
+
+    Diagonal blocks are solved from the last one upwards; the coupling to the states
+    below a group of about ``_BLOCK`` states is one matrix product over the record, that
+    inside the group one product per block. ``F`` is overwritten.
+    """
+    n = E.shape[0]
+    V = np.empty((n, N))
+    blocks = _diagonal_blocks(E)
+    groups: list[list[tuple[int, int]]] = [[]]
+    for blk in reversed(blocks):  # groups of whole blocks, from the bottom
+        if sum(b1 - b0 for b0, b1 in groups[-1]) + blk[1] - blk[0] > _BLOCK:
+            groups.append([])
+        groups[-1].append(blk)
+    for group in groups:
+        lo, hi = group[-1][0], group[0][1]
+        if hi < n:  # coupling to every state below the group, as one matrix product
+            F[lo:hi] += E[lo:hi, hi:] @ V[hi:]
+        for b0, b1 in group:
+            r = F[b0:b1] if b1 == hi else F[b0:b1] + E[b0:b1, b1:hi] @ V[b1:hi]
+            if b1 - b0 == 1:
+                V[b0] = _first_order(E[b0, b0], r[0], v0[b0])
+                continue
+            # a complex pair: rotate the 2x2 block to triangular, two complex filters
+            Q = _pair_rotation(E[b0:b1, b0:b1])
+            Et = Q @ E[b0:b1, b0:b1] @ Q.conj().T
+            rho, g0 = Q @ r, Q @ v0[b0:b1]
+            w2 = _first_order(Et[1, 1], rho[1], g0[1])
+            w1 = _first_order(Et[0, 0], rho[0] + Et[0, 1] * w2, g0[0])
+            V[b0:b1] = (Q.conj().T @ np.vstack([w1, w2])).real
+    return V

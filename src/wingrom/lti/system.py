@@ -378,6 +378,10 @@ class StateSpace:
         diag = np.diag(T).copy()
         idx = np.arange(self.n)
         left = p < m  # solve with the smaller of C and B as right-hand side
+        rhs = np.asfortranarray(Ct.T if left else Bt)
+        # LAPACK ZTRTRS itself (what solve_triangular calls, without its per-call checks:
+        # the norms evaluate thousands of points per system)
+        trtrs = sla.get_lapack_funcs("trtrs", (M,))
         for k, sk in enumerate(s):
             M[idx, idx] = sk - diag
             if np.any(M[idx, idx] == 0):
@@ -385,12 +389,8 @@ class StateSpace:
                     f"s: {sk} is a pole of the system (s I - A is singular); the transfer "
                     "matrix is infinite there"
                 )
-            if left:
-                X = sla.solve_triangular(M, Ct.T, trans="T", check_finite=False)
-                out[:, :, k] = X.T @ Bt + self.D
-            else:
-                X = sla.solve_triangular(M, Bt, check_finite=False)
-                out[:, :, k] = Ct @ X + self.D
+            X, _ = trtrs(M, rhs, trans=1 if left else 0)
+            out[:, :, k] = (X.T @ Bt if left else Ct @ X) + self.D
         return out
 
     def dcgain(self) -> np.ndarray:
@@ -528,9 +528,13 @@ class StateSpace:
                 f"{self.noutputs}x{self.ninputs}"
             )
         A = sla.block_diag(self.A, other.A)
-        return StateSpace(
+        err = StateSpace(
             A, np.vstack([self.B, other.B]), np.hstack([self.C, -other.C]), self.D - other.D
         )
+        # the Schur form of a block-diagonal A is that of its blocks: no new factorisation
+        # (an error system full - reduced then costs the reduced model's only)
+        err.__dict__["schur"] = SchurForm.block_diag(self.schur, other.schur)
+        return err
 
     # -------------------------------------------------------------- interop
     def to_control(self) -> Any:

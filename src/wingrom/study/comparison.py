@@ -176,7 +176,7 @@ def _eliminations(method: str, cfg: StudyConfig) -> tuple[str, ...]:
 
 def _score(
     cfg: StudyConfig,
-    sys: StateSpace,
+    error_sys: StateSpace,
     rom: StateSpace,
     inputs: dict[float, np.ndarray],
     y_full: dict[float, np.ndarray],
@@ -210,7 +210,7 @@ def _score(
         {
             k: v
             for k, v in metrics.band_errors(
-                sys, rom, band, rtol=1e-6, reference=reference, h2=False
+                error_sys, rom, band, rtol=1e-6, reference=reference, h2=False
             ).items()
             if k in ("hinf_band", "hinf_out", "hinf_band_rel", "hinf_out_rel")
         }
@@ -240,6 +240,8 @@ class ModelInputs:
         POD's training record (an independent realisation).
     reference : (float, float)
         The full model's H-infinity norms in and outside the band.
+    error_sys : StateSpace
+        The realisation of the full model the error norms use (:func:`error_model`).
 
     Examples
     --------
@@ -257,6 +259,72 @@ class ModelInputs:
     y_full: dict[float, np.ndarray]
     train: np.ndarray
     reference: tuple[float, float]
+    error_sys: StateSpace
+
+
+def _grid(sys: StateSpace) -> np.ndarray:
+    """Frequencies (rad/s) that show a transfer function: its poles' and a wide log grid."""
+    lam = sys.poles()
+    mag = np.abs(lam[lam != 0])
+    lo, hi = (np.log10(mag.min()), np.log10(mag.max())) if mag.size else (0.0, 0.0)
+    return np.unique(np.concatenate([np.abs(lam.imag), mag, np.logspace(lo - 2, hi + 2, 400)]))
+
+
+def error_model(sys: StateSpace) -> StateSpace:
+    """A realisation of ``sys`` with the same transfer function to round-off, and no more states.
+
+    A wing's state space is numerically far from minimal (the paper's wing: 182
+    states, Hankel singular values below ``n eps sigma_1`` from the 88th on), and the
+    error norms of a sweep solve eigenproblems of twice the order of ``sys - rom``, once
+    per reduced model. This is the balanced truncation of ``sys`` at its numerically
+    minimal order (:attr:`~wingrom.reduction.Balancer.nmin`; a-priori error bound
+    ``2 sum sigma_k`` of the dropped ones), kept only if its frequency response agrees
+    with that of ``sys`` (on the poles' frequencies and a log grid five decades wider)
+    within ten times the amount by which two exact realisations of ``sys`` disagree there
+    in floating point (``sys`` and its TB01ID-scaled copy): the change is then of the
+    size of the round-off of evaluating ``sys`` itself. Otherwise ``sys``.
+
+    Parameters
+    ----------
+    sys : StateSpace
+        Asymptotically stable full model.
+
+    Returns
+    -------
+    StateSpace
+        The truncation, or ``sys`` itself (already minimal, rejected by the check, or
+        not balanceable).
+
+    References
+    ----------
+    Paper eq 19 (balanced truncation); the study's error columns (Sec. IV).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from wingrom.lti import StateSpace
+    >>> A = np.diag([-1.0, -2.0, -3.0])
+    >>> g = StateSpace(A, [[1.0], [1.0], [0.0]], [[1.0, 0.0, 1.0]])  # x3 unreachable
+    >>> m = error_model(g)
+    >>> m.n, bool(np.allclose(m.freqresp([0.0, 1.0]), g.freqresp([0.0, 1.0])))
+    (1, True)
+    """
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # the accuracy warnings of order nmin
+            bal = Balancer(sys, "bt")
+            if bal.nmin >= sys.n:
+                return sys
+            small = bal.reduce(bal.nmin)
+    except WingromError:
+        return sys
+    w = _grid(sys)
+    G = sys.freqresp(w)
+    yardstick = float(np.max(np.abs(G - sys.equilibrated.freqresp(w))))
+    floor = float(np.finfo(float).eps * np.max(np.abs(G)))
+    if np.max(np.abs(G - small.freqresp(w))) <= 10.0 * max(yardstick, floor):
+        return small
+    return sys
 
 
 def prepare_model(cfg: StudyConfig, damping: str) -> ModelInputs:
@@ -292,7 +360,9 @@ def prepare_model(cfg: StudyConfig, damping: str) -> ModelInputs:
         hinf_norm(sys, band=metrics.complement(band), rtol=1e-6),
     )
     train = excitation(cfg, sys, cfg.rate_hz, cfg.seed + 1000)  # POD trains on its own record
-    return ModelInputs(damping, sys, orders, band, inputs, y_full, train, reference)
+    return ModelInputs(
+        damping, sys, orders, band, inputs, y_full, train, reference, error_model(sys)
+    )
 
 
 @dataclass(frozen=True)
@@ -602,7 +672,7 @@ def _run_task(cfg: StudyConfig, task: Task, prep: ModelInputs) -> TaskResult:
             row["stable"] = stable
             if stable:
                 scores, ys = _score(
-                    cfg, prep.sys, rom, prep.inputs, prep.y_full, prep.band, prep.reference
+                    cfg, prep.error_sys, rom, prep.inputs, prep.y_full, prep.band, prep.reference
                 )
                 row.update(scores)
                 if r in cfg.paper_orders:
