@@ -284,11 +284,12 @@ def pod_reduce(
     return rom
 
 
-def _real_basis(cols: list[np.ndarray], shifts: np.ndarray) -> np.ndarray:
+def _real_basis(cols: list[np.ndarray | None], shifts: np.ndarray) -> np.ndarray:
     """Orthonormal real basis of the columns of a conjugate-closed shift set.
 
     A real shift contributes its (real) column, a pair ``s, conj(s)`` the real and
-    imaginary parts of the column of ``s`` (the conjugate's column is its conjugate).
+    imaginary parts of the column of ``s`` (the conjugate's column is its conjugate, and
+    not read: it may be ``None``).
     """
     parts = []
     for c, s in zip(cols, shifts, strict=True):
@@ -384,7 +385,6 @@ def irka(
     DZ = Z * sf.d[:, None]
     iDZ = Z.conj() / sf.d[:, None]  # (D Z)^{-T} = D^{-1} conj(Z), for the left solves
     CtT = Ct.T
-    eye = np.eye(n)
     # start at the mirror images of the most dominant poles, ||R_i|| / |Re lambda_i|
     lam, Wl, Vr = sla.eig(sys.A, left=True, right=True)
     res = np.linalg.norm(sys.C @ Vr, axis=0) * np.linalg.norm(Wl.conj().T @ sys.B, axis=1)
@@ -396,17 +396,26 @@ def irka(
     _pair_directions(sigma, bdir, cdir)
     converged, stalled, it = False, False, 0
     rom = None
+    # s I - Tc with only its diagonal rewritten per shift; LAPACK ZTRTRS called as
+    # solve_triangular calls it for this C-ordered matrix (upper = the transpose's lower)
+    Ms, diag, idx = -Tc, np.diag(Tc).copy(), np.arange(n)
+    trtrs = sla.get_lapack_funcs("trtrs", (Ms,))
     for it in range(1, max_iter + 1):  # noqa: B007 - `it` is reported after the loop
-        vcols, wcols = [], []
+        vcols: list[np.ndarray | None] = []
+        wcols: list[np.ndarray | None] = []
         for i, s in enumerate(sigma):
-            Ms = s * eye - Tc
+            if s.imag < 0:  # the real bases take a conjugate pair from its upper shift
+                vcols.append(None)
+                wcols.append(None)
+                continue
+            Ms[idx, idx] = s - diag
             # a shift repeated k times is matched to k moments (Hermite interpolation):
             # apply the resolvent once more for every earlier copy
             k = 1 + int(np.sum(np.abs(sigma[:i] - s) <= 1e-8 * abs(s)))
             x, y = Bt @ bdir[:, i], CtT @ cdir[:, i]
             for _ in range(k):
-                x = sla.solve_triangular(Ms, x, check_finite=False)
-                y = sla.solve_triangular(Ms, y, trans="T", check_finite=False)
+                x = trtrs(Ms.T, x, lower=1, trans=1)[0]  # (s I - Tc)^{-1} x
+                y = trtrs(Ms.T, y, lower=1, trans=0)[0]  # (s I - Tc)^{-T} y
             vcols.append(DZ @ x)
             wcols.append(iDZ @ y)  # (s I - A^T)^{-1} C^T c
         V, W = _real_basis(vcols, sigma), _real_basis(wcols, sigma)
