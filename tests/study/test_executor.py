@@ -158,13 +158,13 @@ def test_a_failed_task_keeps_every_row_with_its_reason(tiny):
     _toml, cfg, _ref, _res = tiny
     task = comparison.plan(cfg, cfg.orders)[0]
     res = comparison.failed_result(cfg, task, MemoryError("worker ran out of memory"))
-    assert len(res.rows) == task.size == 2 * len(cfg.orders)
+    assert len(res.rows) == task.size == 2 * len(task.orders)
     assert all(r["note"].startswith("task failed: MemoryError") for r in res.rows)
 
 
 def test_local_cluster_matches_serial_and_survives_a_killed_worker(tiny, tmp_path):
     """Acceptance 1 (local) and 2: a worker killed mid-study, every row exactly once."""
-    toml, _cfg, ref, _res = tiny
+    toml, cfg, ref, _res = tiny
     out = tmp_path / "o"
     code = (
         "from wingrom.study import load, run_study; "
@@ -180,7 +180,8 @@ def test_local_cluster_matches_serial_and_survives_a_killed_worker(tiny, tmp_pat
     at_kill = len(list((out / ledger.RUN_DIR / "parts").glob("*.npz")))
     _stdout, err = p.communicate(timeout=300)
     assert p.returncode == 0, err
-    assert len(done) <= at_kill < 12  # it was killed in the middle (10 tasks, 2 full series)
+    total = len(comparison.plan(cfg, cfg.orders)) + 2  # the parts and 2 full series
+    assert len(done) <= at_kill < total  # it was killed in the middle
     _assert_same_rows(study.read_csv(out / "study.csv"), ref)
     assert not (out / ledger.MARKER).exists() and not (out / ledger.RUN_DIR).exists()
 
@@ -223,7 +224,7 @@ def test_existing_scheduler_with_two_workers_matches_serial(tiny, tmp_path):
         res = study.run_study(
             dataclasses.replace(cfg, scheduler=addr), tmp_path / "o", progress=False
         )
-        assert res.tasks_run == 12
+        assert res.tasks_run == len(comparison.plan(cfg, cfg.orders)) + 2  # + full series
         _assert_same_rows(study.read_csv(tmp_path / "o" / "study.csv"), ref)
     finally:  # the processes this test started, by their ids
         for q in procs:
@@ -282,9 +283,9 @@ def test_ctrl_c_then_resume_recomputes_no_finished_task(tiny, tmp_path, monkeypa
     computed = []
     real = comparison.run_task
 
-    def counting(cfg, task, prep, blas=None):
+    def counting(cfg, task, *args):
         computed.append(task.key)
-        return real(cfg, task, prep, blas)
+        return real(cfg, task, *args)
 
     monkeypatch.setattr(comparison, "run_task", counting)
     assert cli.main(["study", "--resume", str(out), "--scheduler", "none"]) == 0

@@ -367,7 +367,7 @@ def prepare_model(cfg: StudyConfig, damping: str) -> ModelInputs:
 
 @dataclass(frozen=True)
 class Task:
-    """One unit of the study: every elimination and order of one method on one model.
+    """One unit of the study: a run of consecutive orders of one method on one model.
 
     Attributes
     ----------
@@ -378,22 +378,25 @@ class Task:
     eliminations : tuple of str
         Its eliminations in the sweep.
     orders : tuple of int
-        The reduced orders.
+        The reduced orders of this part of the method's sweep.
+    part : int
+        Which part of the method's sweep (0, 1, ... in order of the orders).
 
     Examples
     --------
     >>> Task("modal", "bt", ("truncate", "spa"), (1, 2)).key
-    'modal.bt'
+    'modal.bt.0'
     """
 
     model: str
     method: str
     eliminations: tuple[str, ...]
     orders: tuple[int, ...]
+    part: int = 0
 
     @property
     def key(self) -> str:
-        """``model.method``: the task's name in the ledger and on the cluster.
+        """``model.method.part``: the task's name in the ledger and on the cluster.
 
         Returns
         -------
@@ -402,10 +405,10 @@ class Task:
 
         Examples
         --------
-        >>> Task("asjes", "mflmr-paper", ("spa",), (3,)).key
-        'asjes.mflmr-paper'
+        >>> Task("asjes", "mflmr-paper", ("spa",), (3,), 2).key
+        'asjes.mflmr-paper.2'
         """
-        return f"{self.model}.{self.method}"
+        return f"{self.model}.{self.method}.{self.part}"
 
     @property
     def size(self) -> int:
@@ -423,14 +426,84 @@ class Task:
         """
         return len(self.eliminations) * len(self.orders)
 
+    @property
+    def cost(self) -> float:
+        """Estimated work of the task, in units of a low-order row (:func:`row_cost`).
 
-# Relative cost of one row, for the order in which tasks are handed out (longest first
-# keeps the two cores busy to the end); measured on the paper's wing.
-_COST = {"bpod": 4.0, "irka": 3.0, "pod": 1.5, "flbt": 1.3, "mflmr": 1.3, "mflmr-paper": 1.3}
+        Returns
+        -------
+        float
+            The sum over its rows.
+
+        Examples
+        --------
+        >>> Task("modal", "bt", ("truncate", "spa"), (1, 2)).cost > 0
+        True
+        """
+        return len(self.eliminations) * sum(row_cost(self.method, r) for r in self.orders)
+
+
+# Work of one row (reduce, simulate at every rate, two exact band norms) relative to a
+# low-order row of a balanced method, measured on the paper's wing: the scoring grows
+# with the order (the reduced simulation and the error system's eigenproblems); IRKA
+# iterates per order, the modal reduction sorts and projects per order. The set-ups of
+# the Gramian methods and POD (bpod's snapshots: ~12 s a model) are tasks of their own.
+_ROW_COST = {"irka": 4.0, "modal": 1.5}
+# Parts per study: the tail of a run on W workers is about one part, so many more parts
+# than workers; each costs a scheduler round trip and a ledger file, so not hundreds.
+_PARTS = 48
+_MIN_PART_ROWS = 8
+
+
+def row_cost(method: str, order: int) -> float:
+    """Estimated relative work of one row of ``method`` at ``order``.
+
+    Parameters
+    ----------
+    method : str
+        The reduction method.
+    order : int
+        The reduced order.
+
+    Returns
+    -------
+    float
+        ``(1 + order / 30)`` times the method's factor (IRKA 4, modal 1.5, others 1).
+
+    Examples
+    --------
+    >>> row_cost("bt", 30), row_cost("irka", 30)
+    (2.0, 8.0)
+    """
+    return _ROW_COST.get(method, 1.0) * (1.0 + order / 30.0)
+
+
+def _split(orders: tuple[int, ...], cost: list[float], target: float) -> list[tuple[int, ...]]:
+    """Consecutive runs of ``orders`` of at least ``target`` cost each (the last may be less)."""
+    parts: list[tuple[int, ...]] = []
+    run: list[int] = []
+    acc = 0.0
+    for r, c in zip(orders, cost, strict=True):
+        run.append(r)
+        acc += c
+        if acc >= target:
+            parts.append(tuple(run))
+            run, acc = [], 0.0
+    if run:
+        if parts and acc < 0.5 * target:  # a short tail joins the run before it
+            parts[-1] += tuple(run)
+        else:
+            parts.append(tuple(run))
+    return parts
 
 
 def plan(cfg: StudyConfig, orders: tuple[int, ...]) -> list[Task]:
-    """The study's tasks, in the study's row order.
+    """The study's tasks, in the study's row order: each method's sweep in parts by cost.
+
+    Each (model, method) sweep is cut into runs of consecutive orders of about
+    ``1 / 48`` of the study's estimated work (:func:`row_cost`; at least 8 rows a part),
+    so that the last tasks on any number of workers are short. The plan depends on the
+    settings only (not on the scheduler), so a run may be resumed elsewhere.
 
     Parameters
     ----------
@@ -442,18 +515,27 @@ def plan(cfg: StudyConfig, orders: tuple[int, ...]) -> list[Task]:
     Returns
     -------
     list of Task
-        Models outermost, then methods, as ``cfg`` lists them.
+        Models outermost, then methods as ``cfg`` lists them, then parts.
 
     Examples
     --------
     >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(models=("modal",), methods=("bt", "irka"))
     >>> [t.key for t in plan(cfg, (1, 2))]
-    ['modal.bt', 'modal.irka']
+    ['modal.bt.0', 'modal.irka.0']
+    >>> tasks = plan(StudyConfig(), tuple(range(1, 61)))
+    >>> len(tasks), sum(t.size for t in tasks)
+    (50, 1680)
     """
-    return [
-        Task(d, m, _eliminations(m, cfg), tuple(orders)) for d in cfg.models for m in cfg.methods
-    ]
+    sweeps = [(d, m, _eliminations(m, cfg)) for d in cfg.models for m in cfg.methods]
+    total = sum(len(e) * sum(row_cost(m, r) for r in orders) for _, m, e in sweeps)
+    out = []
+    for d, m, elims in sweeps:
+        cost = [len(elims) * row_cost(m, r) for r in orders]
+        least = _MIN_PART_ROWS / len(elims) * min(cost, default=0.0)
+        runs = _split(tuple(orders), cost, max(total / _PARTS, least))
+        out += [Task(d, m, elims, run, k) for k, run in enumerate(runs)]
+    return out
 
 
 @dataclass
@@ -570,10 +652,102 @@ def failed_result(cfg: StudyConfig, task: Task, error: BaseException) -> TaskRes
     return TaskResult(task.key, rows)
 
 
+@dataclass(frozen=True)
+class Setup:
+    """The work of one method on one model that every order shares, and its cost.
+
+    Attributes
+    ----------
+    value : object
+        A :class:`~wingrom.reduction.Balancer` (Gramian methods), POD's snapshot modes,
+        or ``None`` (modal, IRKA).
+    seconds : float
+        Time it took.
+
+    Examples
+    --------
+    >>> Setup(None, 0.0).hsv is None
+    True
+    """
+
+    value: Any
+    seconds: float
+
+    @property
+    def hsv(self) -> np.ndarray | None:
+        """The balancer's Hankel singular values, if it is one.
+
+        Returns
+        -------
+        ndarray or None
+            A copy.
+
+        Examples
+        --------
+        >>> Setup(None, 0.0).hsv is None
+        True
+        """
+        return self.value.hsv.copy() if isinstance(self.value, Balancer) else None
+
+
+def has_setup(method: str) -> bool:
+    """Whether :func:`method_setup` of ``method`` does any work (a task of its own).
+
+    Parameters
+    ----------
+    method : str
+        The reduction method.
+
+    Returns
+    -------
+    bool
+        True for the Gramian methods and POD.
+
+    Examples
+    --------
+    >>> has_setup("bt"), has_setup("irka")
+    (True, False)
+    """
+    return method in registry.GRAMIAN_METHODS or method == "pod"
+
+
+def method_setup(cfg: StudyConfig, method: str, prep: ModelInputs) -> Setup:
+    """What the orders of ``method`` on ``prep``'s model share, computed once.
+
+    Parameters
+    ----------
+    cfg : StudyConfig
+        The study's settings.
+    method : str
+        The reduction method.
+    prep : ModelInputs
+        :func:`prepare_model` of the model.
+
+    Returns
+    -------
+    Setup
+        The Gramians and their balancing (a Balancer), POD's snapshot modes, or nothing.
+
+    Examples
+    --------
+    >>> from wingrom.study import StudyConfig
+    >>> cfg = StudyConfig(n_sections=2, duration=1.0, orders=(2,))
+    >>> method_setup(cfg, "bt", prepare_model(cfg, "modal")).hsv.size
+    28
+    """
+    t0 = time.perf_counter()
+    value = _setup(cfg, method, prep)
+    return Setup(value, time.perf_counter() - t0)
+
+
 def run_task(
-    cfg: StudyConfig, task: Task, prep: ModelInputs, blas_threads: int | None = None
+    cfg: StudyConfig,
+    task: Task,
+    prep: ModelInputs,
+    blas_threads: int | None = None,
+    setup: Setup | None = None,
 ) -> TaskResult:
-    """Reduce, check and score one method at every elimination and order: a pure function.
+    """Reduce, check and score one method at its eliminations and orders: a pure function.
 
     Parameters
     ----------
@@ -585,6 +759,8 @@ def run_task(
         :func:`prepare_model` of ``task.model``.
     blas_threads : int or None
         Limit BLAS to this many threads (``None``: leave it).
+    setup : Setup, optional
+        :func:`method_setup` of the task's method and model (computed here if missing).
 
     Returns
     -------
@@ -602,9 +778,9 @@ def run_task(
     [('truncate', 2, True), ('spa', 2, True)]
     """
     if blas_threads is None:
-        return _run_task(cfg, task, prep)
+        return _run_task(cfg, task, prep, setup)
     with threadpool_limits(blas_threads):
-        return _run_task(cfg, task, prep)
+        return _run_task(cfg, task, prep, setup)
 
 
 def _setup(cfg: StudyConfig, method: str, prep: ModelInputs) -> Any:
@@ -638,19 +814,18 @@ def _reduce(method: str, setup: Any, prep: ModelInputs, r: int, elim: str, dt: f
     return irka(prep.sys, r)
 
 
-def _run_task(cfg: StudyConfig, task: Task, prep: ModelInputs) -> TaskResult:
-    t0 = time.perf_counter()
+def _run_task(cfg: StudyConfig, task: Task, prep: ModelInputs, given: Setup | None) -> TaskResult:
     method = task.method
-    setup = _setup(cfg, method, prep)
+    done = given if given is not None else method_setup(cfg, method, prep)
+    setup = done.value
     bal = setup if isinstance(setup, Balancer) else None
     out = TaskResult(task.key, [])
     if bal is not None:
         out.hsv, out.nmin = bal.hsv.copy(), int(bal.nmin)
-    setup_seconds = time.perf_counter() - t0
     for elim in task.eliminations:
         for r in task.orders:
             row = _blank_row(cfg, task.model, method, elim, r)
-            row["setup_seconds"] = setup_seconds
+            row["setup_seconds"] = done.seconds
             t1 = time.perf_counter()
             try:
                 with warnings.catch_warnings(record=True) as caught:
@@ -691,8 +866,9 @@ def _full_series(cfg: StudyConfig, prep: ModelInputs) -> TaskResult:
 
 
 def _model_result(
-    cfg: StudyConfig, damping: str, full: TaskResult, results: dict[str, TaskResult]
+    cfg: StudyConfig, damping: str, full: TaskResult, results: list[tuple[Task, TaskResult]]
 ) -> ModelResult:
+    """One model's result from its full responses and its tasks' results (in plan order)."""
     sys = build_model(cfg, damping)
     res = ModelResult(damping, sys.n, poles=sys.poles(), A=sys.A.copy())
     res.series.update(full.series)
@@ -700,12 +876,19 @@ def _model_result(
         cfg.rate_hz
     )
     for method in cfg.methods:
-        tr = results[f"{damping}.{method}"]
-        res.rows.extend(tr.rows)
-        res.series.update(tr.series)
-        if tr.hsv is not None:
-            res.hsv[method] = tr.hsv
-            res.nmin[method] = int(tr.nmin)
+        mine = [tr for t, tr in results if t.model == damping and t.method == method]
+        elims = _eliminations(method, cfg)
+        # parts hold consecutive orders: sorted by elimination (stably) the rows are in
+        # the study's order, eliminations outermost
+        rows = sorted(
+            (row for tr in mine for row in tr.rows), key=lambda row: elims.index(row["elimination"])
+        )
+        res.rows.extend(rows)
+        for tr in mine:
+            res.series.update(tr.series)
+            if tr.hsv is not None:
+                res.hsv[method] = tr.hsv
+                res.nmin[method] = int(tr.nmin)
     return res
 
 
@@ -734,7 +917,8 @@ def run_model(cfg: StudyConfig, damping: str) -> ModelResult:
     cfg = validate(cfg)
     prep = prepare_model(cfg, damping)
     tasks = [t for t in plan(cfg, prep.orders) if t.model == damping]
-    results = {t.key: run_task(cfg, t, prep) for t in tasks}
+    setups = {m: method_setup(cfg, m, prep) for m in cfg.methods}
+    results = [(t, run_task(cfg, t, prep, None, setups[t.method])) for t in tasks]
     return _model_result(cfg, damping, _full_series(cfg, prep), results)
 
 
@@ -842,16 +1026,27 @@ def run_study(
             need = {t.model for t in todo} | set(fulls)
             preps = {d: ex.submit(prepare_model, cfg, d, key=f"{d}.prepare") for d in need}
             by_key = {t.key: t for t in todo}
+            # a method's set-up is one task its parts wait for: submitted first, as
+            # they all depend on it, and only if a part of it is still to do
+            top = 10 * round(sum(t.cost for t in tasks)) + 1
+            setups = {
+                (d, m): ex.submit(
+                    method_setup, cfg, m, preps[d], key=f"{d}.{m}.setup", priority=top
+                )
+                for d, m in dict.fromkeys((t.model, t.method) for t in todo)
+                if has_setup(m)
+            }
             handles = [ex.submit(_full_series, cfg, preps[d], key=f"{d}.full") for d in fulls]
-            handles += [
+            handles += [  # longest first, so the last to finish are short
                 ex.submit(
                     run_task,
                     cfg,
                     t,
                     preps[t.model],
                     blas,
+                    setups.get((t.model, t.method)),
                     key=t.key,
-                    priority=round(10 * _COST.get(t.method, 1.0) * t.size),
+                    priority=round(10 * t.cost),
                 )
                 for t in todo
             ]
@@ -869,7 +1064,7 @@ def run_study(
     finally:
         bar.close()
     models = [
-        _model_result(cfg, d, done[f"{d}.full"], {k: v for k, v in done.items()})
+        _model_result(cfg, d, done[f"{d}.full"], [(t, done[t.key]) for t in tasks])
         for d in cfg.models
     ]
     result = StudyResult(cfg, models, outdir, time.perf_counter() - t0)
