@@ -7,11 +7,14 @@ included). The report (figures) is timed once. With ``--repeat`` the two alterna
 the best of each is quoted; the serial runs' CPU time over their wall time shows how much
 of a core the shared machine gave them.
 
-By default the full default study; ``--orders-step K`` keeps every K-th order (1, 1+K,
-...) to make a stated subset, ``--models`` picks the damping models. The machine's load
-average is recorded with the times: on a shared machine they are upper bounds.
+By default the full default study (1680 reduced models); ``--orders-step K`` keeps every
+K-th order (1, 1+K, ...) to make a stated subset (``--quick``: every 6th, 280 models),
+``--models`` picks the damping models. The local cluster's start-up and shutdown are
+timed on their own as well, so the speed-up of the parallel part (the local run without
+them) is printed beside the plain ratio. The machine's load average is recorded with the
+times: on a shared machine they are upper bounds.
 
-    python benchmarks/bench_study.py [--orders-step 3] [--models modal asjes]
+    python benchmarks/bench_study.py [--quick | --orders-step 3] [--models modal asjes]
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 import os
 import tempfile
 import time
@@ -28,6 +32,7 @@ from threadpoolctl import threadpool_limits
 
 from wingrom.report import write_report
 from wingrom.study import StudyConfig, read_csv, run_study
+from wingrom.study.executor import open_executor
 
 OUT = Path(__file__).resolve().parent / "results" / "study.json"
 
@@ -38,15 +43,41 @@ def _timed(cfg: StudyConfig, out: Path) -> tuple[float, object]:
     return time.perf_counter() - t, res
 
 
+def _max_difference(rows_a: list[dict], rows_b: list[dict]) -> float:
+    """Largest relative difference of any value of the same row (timings excepted)."""
+    key = ("model", "method", "elimination", "order")
+    b = {tuple(r[k] for k in key): r for r in rows_b}
+    if len(b) != len(rows_a) or any(tuple(r[k] for k in key) not in b for r in rows_a):
+        return math.inf
+    worst = 0.0
+    for r in rows_a:
+        other = b[tuple(r[k] for k in key)]
+        for c, v in r.items():
+            w = other[c]
+            if c in ("seconds", "setup_seconds"):
+                continue
+            if isinstance(v, float) and isinstance(w, float):
+                if math.isnan(v) or math.isnan(w):
+                    worst = worst if math.isnan(v) and math.isnan(w) else math.inf
+                elif v != w:
+                    worst = max(worst, abs(v - w) / max(abs(v), abs(w)))
+            elif v != w:
+                worst = math.inf
+    return worst
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--orders-step", type=int, default=1)
+    ap.add_argument("--quick", action="store_true", help="every 6th order (--orders-step 6)")
     ap.add_argument("--models", nargs="+", default=list(StudyConfig().models))
     ap.add_argument("--jobs", type=int, default=0, help="local workers (0: one per core)")
     ap.add_argument(
         "--repeat", type=int, default=1, help="alternate serial and local runs this many times"
     )
     args = ap.parse_args()
+    if args.quick:
+        args.orders_step = 6
     base = StudyConfig()
     cfg = dataclasses.replace(
         base, orders=base.orders[:: args.orders_step], models=tuple(args.models), jobs=args.jobs
@@ -66,6 +97,10 @@ def main() -> None:
         t = time.perf_counter()
         write_report(res)
         t_report = time.perf_counter() - t
+        t = time.perf_counter()
+        with open_executor("local", cfg.jobs):
+            pass
+        t_cluster = time.perf_counter() - t
         rows_s = read_csv(Path(d) / "s0" / "study.csv")
         rows_l = read_csv(Path(d) / "l0" / "study.csv")
     t_serial, t_local = min(serial), min(local)
@@ -87,15 +122,24 @@ def main() -> None:
         "serial_cpu_s": cpu,
         "serial_cpu_over_wall": [c / w for c, w in zip(cpu, serial, strict=True)],
         "speedup_local_over_serial": t_serial / t_local,
+        "local_cluster_start_and_close_s": t_cluster,
+        "speedup_parallel_part": t_serial / (t_local - t_cluster),
         "report_s": t_report,
         "study_wall_local_with_report_s": t_local + t_report,
         "rows_equal": len(rows_s) == len(rows_l),
+        "max_relative_difference_serial_vs_local": _max_difference(rows_s, rows_l),
         "serial_reduction_seconds_sum": reduce_s,
         "load_average_1_5_15_before_and_after_each_run": load,
     }
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(json.dumps(out, indent=2))
     print(json.dumps(out, indent=2))
+    print(
+        f"{len(rows_s)} reduced models: serial {t_serial:.1f} s ({cpu[0]:.1f} s CPU), local "
+        f"{t_local:.1f} s with {out['local_workers']} workers: {t_serial / t_local:.2f}x "
+        f"({out['speedup_parallel_part']:.2f}x without the cluster's start-up and close, "
+        f"{t_cluster:.1f} s); load average {load[0][0]:.2f} before, {load[-1][0]:.2f} after"
+    )
 
 
 if __name__ == "__main__":

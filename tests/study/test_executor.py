@@ -315,6 +315,21 @@ def test_sigterm_stops_the_study_and_its_workers(tiny, tmp_path):
     assert all((out / name).read_bytes() == data for name, data in before.items())
 
 
+def test_kill_9_of_the_study_leaves_no_worker_behind(tiny, tmp_path):
+    """SIGKILL of the main process cannot be handled: its workers still go within seconds
+    (each watches the pipe to the process that started it) and the parts kept are whole."""
+    toml, _cfg, _ref, _res = tiny
+    out = tmp_path / "o"
+    p = _start_study(out, toml, "--scheduler", "local")
+    _wait_for_parts(out, p)
+    workers = _workers(p.pid)
+    assert len(workers) == 2
+    p.kill()
+    p.communicate(timeout=30)
+    assert _gone(workers, timeout=10.0) == [], "a worker outlived the killed study"
+    _assert_nothing_looks_complete(out, list(out.iterdir()))
+
+
 def test_resume_refuses_other_settings_and_a_finished_folder(tiny, tmp_path):
     _toml, cfg, _ref, res = tiny
     out = tmp_path / "o"
