@@ -957,10 +957,11 @@ def run_study(
 ) -> StudyResult:
     """Run the study on ``cfg.scheduler`` and write ``study.csv``, ``series.npz``, ``config.toml``.
 
-    Every (model, method) pair is one :class:`Task`; each finished task is recorded in
-    ``out`` (:class:`~wingrom.study.ledger.Ledger`) as it arrives, so an interrupted run
-    keeps its finished tasks and ``resume=True`` computes only the others. The three
-    result files are written atomically at the end; until the run (and, with
+    Each (model, method) sweep is a few :class:`Task` parts of consecutive orders
+    (:func:`plan`), after one set-up task per model and method; each finished part is
+    recorded in ``out`` (:class:`~wingrom.study.ledger.Ledger`) as it arrives, so an
+    interrupted run keeps its finished tasks and ``resume=True`` computes only the
+    others. The three result files are written atomically at the end; until the run (and, with
     ``keep_ledger``, its caller) is done, ``out/INCOMPLETE`` says it is not finished.
     The figures and the report are :func:`wingrom.report.write_report` of the result.
 
@@ -984,8 +985,8 @@ def run_study(
     StudyResult
         Rows in the study's order (models, methods, eliminations, orders) whatever
         the order in which tasks finished; ``tasks_run`` and ``tasks_resumed`` count
-        the tasks computed now and those taken from the interrupted run (one per model
-        and method, and one per model for the full model's responses).
+        the parts computed now and those taken from the interrupted run (the parts of
+        :func:`plan`, and one per model for the full model's responses).
 
     Raises
     ------
