@@ -20,14 +20,17 @@ times: on a shared machine they are upper bounds.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
 import math
 import os
 import tempfile
+import threading
 import time
 from pathlib import Path
 
+import psutil
 from threadpoolctl import threadpool_limits
 
 from wingrom.report import write_report
@@ -35,6 +38,39 @@ from wingrom.study import StudyConfig, read_csv, run_study
 from wingrom.study.executor import open_executor
 
 OUT = Path(__file__).resolve().parent / "results" / "study.json"
+
+
+class _ChildCpu:
+    """CPU seconds used by this process's children (the local cluster's workers).
+
+    Sampled every half second while a run lasts (a worker's time is lost when it exits,
+    so the last sample of each stands for it); the machine is shared, so their CPU time
+    beside the run's wall time says how many cores the run actually got.
+    """
+
+    def __init__(self) -> None:
+        self.seen: dict[int, float] = {}
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._loop, daemon=True)
+
+    def _loop(self) -> None:
+        while not self._stop.wait(0.5):
+            for kid in psutil.Process().children(recursive=True):
+                with contextlib.suppress(psutil.Error):
+                    t = kid.cpu_times()
+                    self.seen[kid.pid] = t.user + t.system
+
+    def __enter__(self) -> _ChildCpu:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join()
+
+    @property
+    def total(self) -> float:
+        return sum(self.seen.values())
 
 
 def _timed(cfg: StudyConfig, out: Path) -> tuple[float, object]:
@@ -83,7 +119,7 @@ def main() -> None:
         base, orders=base.orders[:: args.orders_step], models=tuple(args.models), jobs=args.jobs
     )
     load = [os.getloadavg()]
-    serial, local, cpu = [], [], []
+    serial, local, cpu, local_cpu, client_cpu = [], [], [], [], []
     with tempfile.TemporaryDirectory() as d:
         for k in range(args.repeat):  # alternated, so drifting load hits both alike
             with threadpool_limits(limits=1):
@@ -92,7 +128,12 @@ def main() -> None:
                 serial.append(t)
                 cpu.append(time.process_time() - c0)
             load.append(os.getloadavg())
-            local.append(_timed(dataclasses.replace(cfg, scheduler="local"), Path(d) / f"l{k}")[0])
+            with _ChildCpu() as kids:
+                c0 = time.process_time()
+                t, _ = _timed(dataclasses.replace(cfg, scheduler="local"), Path(d) / f"l{k}")
+                local.append(t)
+                client_cpu.append(time.process_time() - c0)
+                local_cpu.append(kids.total + client_cpu[-1])
             load.append(os.getloadavg())
         t = time.perf_counter()
         write_report(res)
@@ -122,6 +163,9 @@ def main() -> None:
         "serial_cpu_s": cpu,
         "serial_cpu_over_wall": [c / w for c, w in zip(cpu, serial, strict=True)],
         "speedup_local_over_serial": t_serial / t_local,
+        "local_cpu_s_workers_and_client": local_cpu,
+        "local_cpu_s_client": client_cpu,
+        "local_cores_used": [c / w for c, w in zip(local_cpu, local, strict=True)],
         "local_cluster_start_and_close_s": t_cluster,
         "speedup_parallel_part": t_serial / (t_local - t_cluster),
         "report_s": t_report,
@@ -139,6 +183,11 @@ def main() -> None:
         f"{t_local:.1f} s with {out['local_workers']} workers: {t_serial / t_local:.2f}x "
         f"({out['speedup_parallel_part']:.2f}x without the cluster's start-up and close, "
         f"{t_cluster:.1f} s); load average {load[0][0]:.2f} before, {load[-1][0]:.2f} after"
+    )
+    print(
+        f"local run: {local_cpu[0]:.1f} CPU s in its workers and client "
+        f"({client_cpu[0]:.1f} s in this process: scheduler, client, ledger), i.e. "
+        f"{local_cpu[0] / local[0]:.2f} cores on average (serial: {cpu[0] / serial[0]:.2f})"
     )
 
 
