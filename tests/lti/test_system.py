@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 import scipy.io
-import scipy.linalg as sla
 import scipy.sparse as sp
 from benchdata import bench_path
 
@@ -149,29 +148,3 @@ def test_file_errors(tmp_path):
         _toy().save(tmp_path / "x.txt")
     with pytest.raises(wr.WingromError, match="outputs"):
         _toy().select(outputs=["nope"])
-
-
-def test_error_system_reuses_the_schur_forms_of_its_parts():
-    rng = np.random.default_rng(4)
-    scale = np.diag(10.0 ** rng.uniform(-4, 4, 7))  # badly scaled, as a wing's states are
-    g = wr.StateSpace(
-        scale @ (rng.standard_normal((7, 7)) - 6 * np.eye(7)) @ np.linalg.inv(scale),
-        scale @ rng.standard_normal((7, 2)),
-        rng.standard_normal((3, 7)) @ np.linalg.inv(scale),
-    )
-    h = wr.StateSpace(-np.diag([1.0, 2.0, 30.0]), rng.standard_normal((3, 2)), np.ones((3, 3)))
-    err = g - h
-    sf = err.schur
-    assert np.array_equal(sf.T[:7, :7], g.schur.T) and np.array_equal(sf.T[7:, 7:], h.schur.T)
-    A = sla.block_diag(g.A, h.A)
-    D = np.diag(sf.d)
-    rebuilt = D @ sf.U @ sf.T @ sf.U.T @ np.linalg.inv(D)
-    assert np.max(np.abs(rebuilt - A)) <= 1e-12 * np.max(np.abs(A))
-    assert np.allclose(sf.U.T @ sf.U, np.eye(10), atol=1e-13)
-    # LAPACK gebal of the whole block-diagonal matrix scales it the same way
-    _, (d, _) = sla.matrix_balance(A, permute=False, separate=True)
-    assert np.array_equal(sf.d, d)
-    lam = np.sort_complex(sla.eigvals(A))
-    assert np.allclose(np.sort_complex(err.poles()), lam, rtol=1e-10)
-    w = [0.0, 0.7, 40.0]
-    assert np.allclose(err.freqresp(w), g.freqresp(w) - h.freqresp(w), rtol=1e-12, atol=1e-14)

@@ -114,42 +114,6 @@ class SchurForm:
         T, U = sla.schur(Ab, output="real", check_finite=False)
         return cls(T, U, np.asarray(d, dtype=float))
 
-    @classmethod
-    def block_diag(cls, first: SchurForm, second: SchurForm) -> SchurForm:
-        """The form of ``diag(A1, A2)`` from the forms of ``A1`` and ``A2``.
-
-        ``T = diag(T1, T2)``, ``U = diag(U1, U2)``, ``d = (d1, d2)``: a real Schur
-        factorisation of the block-diagonal matrix, and its balancing is LAPACK
-        gebal's (which scales each row and column by the norms within its own block).
-
-        Parameters
-        ----------
-        first : SchurForm
-            The form of ``A1``.
-        second : SchurForm
-            The form of ``A2``.
-
-        Returns
-        -------
-        SchurForm
-            The form of ``diag(A1, A2)``, in ``O(n^2)``.
-
-        Examples
-        --------
-        >>> import numpy as np
-        >>> import scipy.linalg as sla
-        >>> A1, A2 = np.array([[-1.0, 400.0], [-0.01, -1.0]]), np.array([[-3.0]])
-        >>> sf = SchurForm.block_diag(SchurForm.of(A1), SchurForm.of(A2))
-        >>> D = np.diag(sf.d)
-        >>> bool(np.allclose(D @ sf.U @ sf.T @ sf.U.T @ np.linalg.inv(D), sla.block_diag(A1, A2)))
-        True
-        """
-        return cls(
-            sla.block_diag(first.T, second.T),
-            sla.block_diag(first.U, second.U),
-            np.concatenate([first.d, second.d]),
-        )
-
     @property
     def n(self) -> int:
         """Order of ``A``.

@@ -528,13 +528,13 @@ class StateSpace:
                 f"{self.noutputs}x{self.ninputs}"
             )
         A = sla.block_diag(self.A, other.A)
-        err = StateSpace(
+        # its own Schur form, not the two blocks' side by side: evaluated in one basis the
+        # difference can be far better conditioned than either part (tests/reduction/
+        # test_accuracy.py: a nearly defective 69-state system, whose response neither LU
+        # nor its Schur form gets within 10 % near a pole, minus its AB09AD model)
+        return StateSpace(
             A, np.vstack([self.B, other.B]), np.hstack([self.C, -other.C]), self.D - other.D
         )
-        # the Schur form of a block-diagonal A is that of its blocks: no new factorisation
-        # (an error system full - reduced then costs the reduced model's only)
-        err.__dict__["schur"] = SchurForm.block_diag(self.schur, other.schur)
-        return err
 
     # -------------------------------------------------------------- interop
     def to_control(self) -> Any:
