@@ -293,7 +293,7 @@ class DaskExecutor(Executor):
                     threads_per_worker=1,
                     processes=True,
                     host="127.0.0.1",
-                    dashboard_address=None,
+                    dashboard_address="127.0.0.1:0",  # a free port: no clash with 8787
                     silence_logs=logging.CRITICAL,  # task errors arrive as outcomes
                     env=_WORKER_ENV,
                 )
