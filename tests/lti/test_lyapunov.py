@@ -361,3 +361,26 @@ def test_band_apply_rejects_unknown_route():
     sf = wr.SchurForm.of(np.array([[-1.0]]))
     with pytest.raises(wr.errors.MethodError, match="method"):
         band_apply(sf, [(0.0, 1.0)], np.ones((1, 1)), np.ones((1, 1)), method="pade")
+
+
+def test_lyap_chol_redoes_a_blocked_factor_that_fails_its_residual(monkeypatch):
+    """A wrong blocked factor (forced: 1e200 I) is replaced by SB03OD's; checked by SciPy."""
+    from wingrom.lti import lyapunov
+
+    monkeypatch.setattr(lyapunov, "_hammarling_blocked", lambda T, B: 1e200 * np.eye(len(T)))
+    A = np.array([[-1.0, 3.0, 0.0], [0.0, -2.0, 1.0], [0.5, 0.0, -4.0]])
+    B = np.array([[1.0], [0.0], [2.0]])
+    R = lyap_chol(wr.StateSpace(A, B, np.ones((1, 3))).schur, B)
+    X = sla.solve_continuous_lyapunov(A, -B @ B.T)
+    np.testing.assert_allclose(R @ R.T, X, rtol=1e-10, atol=1e-12 * np.abs(X).max())
+
+
+def test_probe_residual_is_small_for_a_correct_factor():
+    from wingrom.lti.lyapunov import _probe_residual
+
+    T = np.triu(np.random.default_rng(3).standard_normal((30, 30))) - 5 * np.eye(30)
+    B = np.random.default_rng(4).standard_normal((30, 30))  # X definite
+    X = sla.solve_continuous_lyapunov(T, -B @ B.T)  # SciPy's Bartels-Stewart
+    U = sla.cholesky(0.5 * (X + X.T), lower=True)
+    assert _probe_residual(T, U, B) < 1e-10
+    assert _probe_residual(T, 1e3 * U, B) > 1.0

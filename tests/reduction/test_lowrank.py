@@ -9,6 +9,7 @@ solves of the full model) proves the two errors agree to 5 %.
 """
 
 import tracemalloc
+import warnings
 
 import numpy as np
 import pytest
@@ -111,6 +112,24 @@ def test_flbt_on_the_sparse_descriptor_wing_agrees_with_dense():
         assert r_lr.is_stable()
         err_de = float(np.max(_sigma_max(G - r_de.freqresp(w))))
         assert float(np.max(_sigma_max(r_lr.freqresp(w) - r_de.freqresp(w)))) <= 0.05 * err_de
+
+
+def test_dense_flbt_on_the_badly_scaled_40_section_wing_agrees_with_lowrank():
+    """to_dense() of 40 sections (E^{-1} A entries up to 4e14): the blocked Hammarling
+    factor was wrong by ~1e230 there (overflow, zero HSVs); the probe residual redoes it."""
+    from wingrom.aero import Wing
+
+    g = Wing.paper(n_sections=40).sparse_state_space(
+        40.0, damping="asjes", zeta=0.02, gust="uniform"
+    )
+    band = (0.0, 2 * np.pi * 150.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", wr.errors.IndefiniteGramianWarning)
+        de = wr.Balancer(g.to_dense(), "flbt", band, equilibrate=False)  # same coordinates
+    lr = wr.Balancer(g, "flbt", band, solver="lowrank")  # quadrature: no Lyapunov solve
+    k = lr.lowrank.nreliable
+    assert k >= 5 and np.all(np.isfinite(de.hsv))
+    np.testing.assert_allclose(de.hsv[:k], lr.hsv[:k], rtol=1e-4)
 
 
 def test_reduce_api_and_auto_solver(rail, rail_pairs):

@@ -25,6 +25,12 @@ from ..errors import NonFiniteError
 from .schur import SchurForm
 
 _BLOCK = 64  # rows of T per block of the blocked Hammarling recursion
+# Probe residual of T X + X T^T + B B^T = 0, relative to ||B B^T v||, above which the
+# blocked factor is redone by SB03OD in one sweep. On the badly scaled 40-section wing
+# (E^{-1} A entries ~4e14) the blocked recursion's identity checks passed while its factor
+# was 1e174-1e238 (SB03OD's: 6e5; ratio > 1e300 against ~3e-7). The ratio is no accuracy
+# statement by itself: ill-conditioned equations leave large ratios with good factors.
+_PROBE_REDO = 1e-6
 # A block is accepted when its factor is well conditioned (LAPACK TRCON estimate at most
 # _COND_MAX; 1e10 keeps the HSVs of every shared benchmark within 1.4e-9, relative for
 # sigma_k > 1e-7 sigma_1, of SLICOT AB09AD's) or, failing that, when the computed W and N
@@ -81,6 +87,52 @@ def _block_step(
     if not gap <= _IDENTITY_MAX * size:  # also catches inf / NaN from the solves
         return None
     return W, N
+
+
+def _probe_residual(T: np.ndarray, U: np.ndarray, B: np.ndarray) -> float:
+    """``||T U U^T v + U U^T T^T v + B B^T v|| / ||B B^T v||`` for two fixed probes ``v``.
+
+    Everything is scaled by ``1/max|U|^2`` first, so a huge (wrong) factor gives a huge
+    ratio (or ``inf``) instead of an overflow. ``O(n^2)``: two probes, no ``n x n`` product.
+    """
+    s = float(np.max(np.abs(U))) if U.size else 0.0
+    if not np.isfinite(s):
+        return np.inf
+    if s == 0.0:
+        return 0.0 if not np.any(B) else np.inf
+    v = np.random.default_rng(12345).standard_normal((T.shape[0], 2))
+    Us, Bs = U / s, B / s
+    res = T @ (Us @ (Us.T @ v)) + Us @ (Us.T @ (T.T @ v)) + Bs @ (Bs.T @ v)
+    ref = float(np.linalg.norm(Bs @ (Bs.T @ v)))
+    num = float(np.linalg.norm(res))
+    return num / ref if ref > 0.0 else (0.0 if num == 0.0 else np.inf)
+
+
+def _hammarling_checked(T: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """:func:`_hammarling_blocked`, redone by one SB03OD sweep if its probe residual is large.
+
+    On strongly non-normal, badly scaled ``T`` the blocked recursion's identity checks can
+    pass while the factor is wrong by hundreds of orders of magnitude; the probe residual
+    (:func:`_probe_residual`) catches that at ``O(n^2)`` cost. Of the two factors the one
+    with the smaller probe residual is returned.
+    """
+    U = _hammarling_blocked(T, B)
+    r = _probe_residual(T, U, B)
+    if r <= _PROBE_REDO:
+        return U
+    U1 = _sb03od_schur(T, B)
+    return U1 if _probe_residual(T, U1, B) <= r else U
+    U = _sb03od_schur(T, B)
+    r = _probe_residual(T, U, B)
+    if not r <= _PROBE_REFUSE:
+        raise NonFiniteError(
+            f"A: the dense Lyapunov solution is inaccurate (relative residual {r:.1e}); A "
+            f"(max |A_ij| of the Schur factor {np.max(np.abs(T)):.1e}) is too badly scaled or "
+            "non-normal for the Schur-form solver: equilibrate the model "
+            "(equilibrate=True), or for a sparse descriptor model use solver='lowrank' "
+            "(flbt by quadrature) instead of to_dense()"
+        )
+    return U
 
 
 def _hammarling_blocked(T: np.ndarray, B: np.ndarray) -> np.ndarray:
@@ -205,7 +257,7 @@ def lyap_chol(
     if rhs.shape[1] > n:
         rhs = sla.qr(rhs.T, mode="r", check_finite=False)[0][:n].T
     Bs = sf.U.T @ (rhs / sf.d[:, None])  # Schur coordinates of the scaled system
-    Rs = _hammarling_blocked(sf.T, Bs)
+    Rs = _hammarling_checked(sf.T, Bs)
     if schur_coordinates:
         if not np.all(np.isfinite(Rs)):
             raise NonFiniteError("A: Lyapunov solution overflowed; the system is badly scaled")
