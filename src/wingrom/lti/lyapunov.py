@@ -122,17 +122,6 @@ def _hammarling_checked(T: np.ndarray, B: np.ndarray) -> np.ndarray:
         return U
     U1 = _sb03od_schur(T, B)
     return U1 if _probe_residual(T, U1, B) <= r else U
-    U = _sb03od_schur(T, B)
-    r = _probe_residual(T, U, B)
-    if not r <= _PROBE_REFUSE:
-        raise NonFiniteError(
-            f"A: the dense Lyapunov solution is inaccurate (relative residual {r:.1e}); A "
-            f"(max |A_ij| of the Schur factor {np.max(np.abs(T)):.1e}) is too badly scaled or "
-            "non-normal for the Schur-form solver: equilibrate the model "
-            "(equilibrate=True), or for a sparse descriptor model use solver='lowrank' "
-            "(flbt by quadrature) instead of to_dense()"
-        )
-    return U
 
 
 def _hammarling_blocked(T: np.ndarray, B: np.ndarray) -> np.ndarray:
