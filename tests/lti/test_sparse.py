@@ -246,3 +246,18 @@ def test_sparse_wing_equals_the_dense_model():
         assert np.min(np.abs(lam - p)) <= 1e-8 * abs(p)
     with pytest.raises(WingromError, match=r"^gust: unknown value"):
         w.sparse_state_space(25.0, gust="section")
+
+
+def test_sparse_lu_pivot_probe_reads_the_pivots_only_when_needed():
+    """The probe passes a well-conditioned matrix; a pivot 1e-17 of the largest (not an
+    exact zero, which SuperLU accepts) fails it and the exact pivot test raises."""
+    import scipy.sparse.linalg as spla
+
+    from wingrom.lti.sparse import _solve_probe_is_benign, sparse_lu
+
+    good = sp.csc_matrix(sp.diags([4.0, 5.0, 6.0]) + sp.eye(3, k=1))
+    assert _solve_probe_is_benign(spla.splu(good), good)
+    bad = sp.csc_matrix(sp.diags([1.0, 1e-17, 2.0]))
+    assert not _solve_probe_is_benign(spla.splu(bad), bad)
+    with pytest.raises(WingromError, match=r"^x: M is numerically singular \(pivots 2 \.\.\."):
+        sparse_lu(bad, "x", "M")

@@ -48,13 +48,35 @@ def _sparse_square(x: Any, name: str, n: int | None = None) -> sp.csc_matrix:
     return M
 
 
+def _solve_probe_is_benign(lu: spla.SuperLU, M: sp.spmatrix) -> bool:
+    """Whether one solve proves the pivots of ``lu`` are far from the ``eps`` threshold.
+
+    ``lu.U`` is a copy of the whole factor (10 ms of a 100 ms LU at 20209 states), built
+    only to read its diagonal; SuperLU exposes no diagonal alone. A pivot ratio below
+    ``eps`` makes ``||M^{-1}||`` at least about ``1 / (n eps g max|M_ij|)`` (``g`` the
+    pivot growth), which a random right-hand side sees: ``||x|| max|M_ij| / ||b||`` below
+    ``1e-3 / (n eps)`` rules it out with a wide margin (the rails: about 10). Anything
+    larger, or a non-finite ``x``, goes to the exact pivot test.
+    """
+    n = M.shape[0]
+    if n == 0:
+        return True
+    b = np.random.default_rng(0).standard_normal(n)
+    x = lu.solve(b)
+    data = M.data
+    scale = float(np.max(np.abs(data))) if data.size else 0.0
+    growth = float(np.max(np.abs(x))) * scale / float(np.max(np.abs(b)))
+    return bool(np.isfinite(growth)) and growth <= 1e-3 / (n * np.finfo(float).eps)
+
+
 def sparse_lu(M: sp.spmatrix, name: str, what: str) -> spla.SuperLU:
     """``splu(M)`` with a small-pivot check; raises naming ``name`` and ``what`` if singular.
 
     A pivot below ``eps`` times the largest (in modulus) counts as zero: SuperLU itself
     only stops at exactly zero pivots. (Not ``n eps``: a badly scaled but regular
     descriptor matrix, e.g. a wing's with stiffness ``1e12`` beside lag states of order
-    one, has pivots 13 decades apart.)
+    one, has pivots 13 decades apart.) The pivots are read (``lu.U``) only when one
+    probe solve does not already rule a tiny pivot out (:func:`_solve_probe_is_benign`).
 
     Parameters
     ----------
@@ -83,12 +105,15 @@ def sparse_lu(M: sp.spmatrix, name: str, what: str) -> spla.SuperLU:
     (3, 3)
     """
     try:
-        lu = spla.splu(sp.csc_matrix(M), permc_spec="COLAMD")
+        M = sp.csc_matrix(M)
+        lu = spla.splu(M, permc_spec="COLAMD")
     except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
         raise WingromError(
             f"{name}: {what} is singular ({exc}); check the matrices (a stable system "
             "with nonsingular E gives nonsingular shifted matrices)"
         ) from exc
+    if _solve_probe_is_benign(lu, M):
+        return lu
     d = np.abs(lu.U.diagonal())
     if d.size and d.min() <= np.finfo(float).eps * d.max():
         raise WingromError(
