@@ -470,14 +470,18 @@ class _RationalBasis:
             X = X - self.V @ (self.V.T @ X)
         Q, R = sla.qr(X, mode="economic", check_finite=False)
         U, s, _ = np.linalg.svd(R)
-        Q = Q @ U[:, s > 1e-14 * scale]
-        if Q.shape[1]:
+        keep = s > 1e-14 * scale
+        Q = Q @ U[:, keep]
+        # Q's component in range(V) is about eps ||X|| / s_min (the CGS2 remainder scaled up
+        # by R^{-1}); below 1e-3 of the block's scale that is at most ~2e-13: no third pass
+        if Q.shape[1] and s[keep].min() < 1e-3 * scale:
             Q = _orth(Q - self.V @ (self.V.T @ Q))
+        if Q.shape[1]:
             EQ, AQ = self.E @ Q, self.A @ Q
             # the projected pencil grows by a border: O(n k) per new column
             # the lower border Q^T A V as (A^T Q)^T V: a sparse product instead of keeping
-            # A V and E V (n x k each) for it
-            ATQ, ETQ = self.A.T @ Q, self.E.T @ Q
+            # A V and E V (n x k each) for it (for symmetric A, E that is A Q, E Q again)
+            ATQ, ETQ = (AQ, EQ) if self.symmetric else (self.A.T @ Q, self.E.T @ Q)
             self.Ar = np.block([[self.Ar, self.V.T @ AQ], [ATQ.T @ self.V, Q.T @ AQ]])
             self.Er = np.block([[self.Er, self.V.T @ EQ], [ETQ.T @ self.V, Q.T @ EQ]])
             self.Fr = np.vstack([self.Fr, Q.T @ self.F])
