@@ -135,7 +135,9 @@ def _check_input(sys: StateSpace, u: Any) -> np.ndarray:
         # Already a real record (the study simulates hundreds of models on one record
         # of tens of MB): checked in place, not copied. A finite sum means finite
         # entries; only an overflowing sum needs the entry-wise test.
-        if not (np.isfinite(np.sum(u)) or np.all(np.isfinite(u))):
+        with np.errstate(over="ignore", invalid="ignore"):
+            total = np.sum(u)
+        if not (np.isfinite(total) or np.all(np.isfinite(u))):
             raise NonFiniteError("u: contains NaN or Inf; remove or replace them")
     else:
         u = real_matrix(u, "u", ndim=(1, 2))
