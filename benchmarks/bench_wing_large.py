@@ -9,12 +9,15 @@
    at every airspeed).
 3. The low-rank reduction of the wing: one gust input per gust profile (a
    spanwise-uniform vertical gust, the sum of the per-section gust columns) and the tip
-   heave output, ``V = 40`` m/s, Asjes damping 2 %. LR-ADI (``bt``/``mflmr``) stalls on
-   it (residuals and steps recorded); the low-rank ``flbt`` in 0-150 Hz (band Gramians
-   by quadrature) reduces it. Reference in the same run: the dense ``flbt`` at 13
-   sections (the dense path overflows on 40: ``E^{-1} A`` has entries up to 1e12). On
-   500 sections: the time of ``Balancer(..., solver="lowrank")`` and ROM errors in band
-   at 60 frequencies against sparse solves of the full model, stability of orders 1-14.
+   heave output, ``V = 40`` m/s, Asjes damping 2 %. LR-ADI stalls on it (residuals and
+   steps recorded, on the states :func:`~wingrom.lti.sparse.coupled_part` keeps);
+   ``bt`` and ``mflmr`` (0-150 Hz) with ``solver="quadrature"`` (the Lyapunov equations
+   integrated over the whole axis) and the low-rank ``flbt`` in 0-150 Hz (band Gramians
+   by quadrature) reduce it. Reference in the same run: the dense path on the coupled
+   states at 13 and 40 sections (``equilibrate=False``, the same coordinates). On 500
+   sections: the time of ``Balancer(...)`` and ROM errors at 60 frequencies in band and
+   40 above it against sparse solves of the full model, stability of orders 1-14, and
+   for ``bt`` the error against twice the sum of the neglected HSVs.
 
 One BLAS thread (threadpoolctl). Writes benchmarks/results/wing_large.json.
 Run: ``python benchmarks/bench_wing_large.py`` (about 5-10 minutes on this machine).
@@ -93,8 +96,9 @@ def _flutter_500() -> tuple[dict, object]:
 
 def _lowrank(wing, sections: int) -> dict:
     from wingrom.lti.lowrank import lradi
+    from wingrom.lti.sparse import coupled_part
 
-    g1 = _gust_profile(wing)
+    g1 = coupled_part(_gust_profile(wing))[0]
     t = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -128,22 +132,29 @@ def _gust_profile(wing):
     return wing.sparse_state_space(V_REDUCE, damping="asjes", zeta=0.02, gust="uniform")
 
 
-def _flbt(wing, sections: int, dense_reference: bool) -> dict:
+def _reduce(wing, sections: int, method: str, dense_reference: bool) -> dict:
     import wingrom as wr
+    from wingrom.lti.sparse import coupled_part
 
     g = _gust_profile(wing)
+    band = None if method == "bt" else WING_BAND
+    solver = "lowrank" if method == "flbt" else "quadrature"
     t = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        bal = wr.Balancer(g, "flbt", WING_BAND, solver="lowrank")
+        bal = wr.Balancer(g, method, band, solver=solver)
     t_lr = time.perf_counter() - t
     info = bal.lowrank
     out = {
+        "method": method,
+        "solver": solver,
         "sections": sections,
         "states": g.n,
-        "band_rad_s": list(WING_BAND),
+        "coupled_states": info.nstates,
+        "band_rad_s": None if band is None else list(band),
         "lowrank_s": t_lr,
-        "nodes": info.band["nodes"],
+        "nodes": info.controllability.iterations,
+        "band_step": info.band if method == "mflmr" else None,
         "error_estimate_c": info.controllability.residual,
         "error_estimate_o": info.observability.residual,
         "nreliable": info.nreliable,
@@ -151,35 +162,44 @@ def _flbt(wing, sections: int, dense_reference: bool) -> dict:
         "hsv_rel": (bal.hsv / bal.hsv[0]).tolist(),
         "warnings": [str(w.message) for w in caught],
     }
-    w = np.linspace(*WING_BAND, 60)
+    w_in = np.linspace(*WING_BAND, 60)
+    w_out = np.geomspace(WING_BAND[1] * 1.01, 1e5, 40)
     t = time.perf_counter()
-    G = g.freqresp(w)
-    out["full_freqresp_60_s"] = time.perf_counter() - t
-    gmax = float(np.max(np.abs(G)))
+    G_in, G_out = g.freqresp(w_in), g.freqresp(w_out)
+    out["full_freqresp_100_s"] = time.perf_counter() - t
+    gmax = float(np.max(np.abs(G_in)))
     rows = []
     for r in range(1, min(14, bal.nmin) + 1):
         for elim in ("truncate", "spa"):
             rom = bal.reduce(r, elimination=elim)
-            err = float(np.max(np.abs(G - rom.freqresp(w)))) / gmax
-            rows.append(
-                {
-                    "order": r,
-                    "elimination": elim,
-                    "stable": bool(rom.is_stable()),
-                    "inband_rel_error": err,
-                }
-            )
+            e_in = float(np.max(np.abs(G_in - rom.freqresp(w_in))))
+            e_out = float(np.max(np.abs(G_out - rom.freqresp(w_out))))
+            row = {
+                "order": r,
+                "elimination": elim,
+                "stable": bool(rom.is_stable()),
+                "inband_rel_error": e_in / gmax,
+                "max_abs_error": max(e_in, e_out),
+            }
+            if method == "bt":
+                row["twice_neglected_hsv"] = float(2 * np.sum(bal.hsv[r:]))
+            rows.append(row)
     out["roms"] = rows
     if dense_reference:
+        part = coupled_part(g)[0].to_dense()
         t = time.perf_counter()
-        de = wr.Balancer(g.to_dense(), "flbt", WING_BAND)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            de = wr.Balancer(part, method, band, equilibrate=False)
         out["dense_s"] = time.perf_counter() - t
-        k = info.nreliable
-        out["hsv_max_rel_diff_reliable"] = float(
+        k = int(np.sum(de.hsv > 1e-6 * de.hsv[0]))
+        out["hsv_above_1e-6"] = k
+        out["hsv_max_rel_diff_above_1e-6"] = float(
             np.max(np.abs(bal.hsv[:k] - de.hsv[:k]) / de.hsv[:k])
         )
         out["rom8_lowrank_vs_dense"] = (
-            float(np.max(np.abs(bal.reduce(8).freqresp(w) - de.reduce(8).freqresp(w)))) / gmax
+            float(np.max(np.abs(bal.reduce(8).freqresp(w_in) - de.reduce(8).freqresp(w_in))))
+            / gmax
         )
     return out
 
@@ -205,19 +225,28 @@ def main() -> None:
             f"{f500['sparse_frequency']:.6g} rad/s in {f500['sparse_flutter_s']:.1f} s"
         )
         lr = [_lowrank(aero.Wing.paper(n_sections=40), 40), _lowrank(wing500, 500)]
-        fl = [
-            _flbt(aero.Wing.paper(n_sections=13), 13, True),
-            _flbt(aero.Wing.paper(n_sections=40), 40, False),
-            _flbt(wing500, 500, False),
-        ]
+        fl = []
+        for method in ("bt", "mflmr", "flbt"):
+            fl += [
+                _reduce(aero.Wing.paper(n_sections=13), 13, method, True),
+                _reduce(aero.Wing.paper(n_sections=40), 40, method, True),
+                _reduce(wing500, 500, method, False),
+            ]
         for r in fl:
             best = min(x["inband_rel_error"] for x in r["roms"] if x["order"] <= 8)
+            unstable = sorted({x["order"] for x in r["roms"] if not x["stable"]})
             print(
-                f"flbt {r['sections']} sections (n = {r['states']}): "
-                f"low-rank {r['lowrank_s']:.1f} s"
+                f"{r['method']} {r['sections']} sections (n = {r['states']}, coupled "
+                f"{r['coupled_states']}): {r['solver']} {r['lowrank_s']:.1f} s"
                 + (f", dense {r['dense_s']:.2f} s" if "dense_s" in r else "")
                 + f", {r['nodes']} nodes, error estimates {r['error_estimate_c']:.2g} / "
                 f"{r['error_estimate_o']:.2g}, best in-band error (orders <= 8) {best:.2e}"
+                + (
+                    f", HSVs above 1e-6 vs dense {r['hsv_max_rel_diff_above_1e-6']:.1e}"
+                    if "dense_s" in r
+                    else ""
+                )
+                + f", unstable orders {unstable}"
             )
         for r in lr:
             print(
@@ -237,7 +266,7 @@ def main() -> None:
         "flutter_40": f40,
         "flutter_500": f500,
         "lowrank_gramians_adi": lr,
-        "flbt_lowrank": fl,
+        "reductions": fl,
     }
     write_text(OUT, json.dumps(result, indent=2, default=float) + "\n")
     print(f"wrote {OUT}")

@@ -18,7 +18,7 @@ from benchdata import bench_path, optional_bench_path
 import wingrom as wr
 from wingrom.errors import ConvergenceError, ConvergenceWarning, FileFormatError, WingromError
 from wingrom.lti.bands import band_apply
-from wingrom.lti.lowrank import band_factors, band_gramians, lradi
+from wingrom.lti.lowrank import band_factors, lradi
 from wingrom.lti.sparse import SparseStateSpace, second_order
 
 
@@ -193,41 +193,6 @@ def test_band_factors_symmetric_pencil_matches_the_dense_band_matrix():
     assert info["method"] == "krylov" and info["dim_b"] < g.n
     np.testing.assert_allclose(SB, refB, atol=1e-8 * np.abs(refB).max())
     np.testing.assert_allclose(SC, refC, atol=1e-8 * np.abs(refC).max())
-
-
-@pytest.mark.parametrize("bands", [[(0.0, 2.0)], [(0.5, 3.0), (10.0, 40.0)]])
-def test_band_gramians_match_the_closed_form(bands):
-    """Quadrature factors vs Gawronski-Juang's P_W = S P + P S^H, S = (j/2pi) log(...)."""
-    g = _random_descriptor(n=60)
-    rc, ro, info = band_gramians(g, bands, tol=1e-12)
-    assert rc.converged and ro.converged and info["nodes"] < 2000
-    A, E = g.A.toarray(), g.E.toarray()
-    At, Bt = np.linalg.solve(E, A), np.linalg.solve(E, g.B)
-    I = np.eye(g.n)
-    P = sla.solve_continuous_lyapunov(At, -Bt @ Bt.T)
-    Q = sla.solve_continuous_lyapunov(At.T, -g.C.T @ g.C)
-    S = np.zeros_like(I, dtype=complex)
-    for w1, w2 in bands:  # S(w2) - S(w1), S(w) = (j / 2 pi) logm((A + j w)(A - j w)^{-1})
-        for w, sign in ((w2, 1.0), (w1, -1.0)):
-            if w > 0:
-                L = sla.logm((At + 1j * w * I) @ np.linalg.inv(At - 1j * w * I))
-                S += sign * (1j / (2 * np.pi)) * L
-    PW = (S @ P + P @ S.conj().T).real
-    QW = (S.conj().T @ Q + Q @ S).real
-    np.testing.assert_allclose(rc.Z @ rc.Z.T, PW, atol=1e-9 * np.abs(PW).max())
-    QE = ro.Z @ ro.Z.T  # Q~ = E^T Q_E E, as for lradi
-    np.testing.assert_allclose(E.T @ QE @ E, QW, atol=1e-9 * np.abs(QW).max())
-
-
-def test_band_gramians_bad_input():
-    g = _random_descriptor(n=20)
-    with pytest.raises(WingromError, match=r"^band: the quadrature Gramians need finite"):
-        band_gramians(g, [(1.0, np.inf)])
-    zero = SparseStateSpace(g.A, np.zeros((g.n, 1)), g.C, E=g.E)
-    with pytest.raises(WingromError, match=r"^sys.B: the band Gramian is zero"):
-        band_gramians(zero, [(0.0, 1.0)])
-    with pytest.warns(ConvergenceWarning, match=r"relative error estimate \S+ > tol=1e-14"):
-        band_gramians(g, [(0.0, 50.0)], tol=1e-14, max_nodes=200)
 
 
 def test_sparse_wing_equals_the_dense_model():

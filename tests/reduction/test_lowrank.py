@@ -114,6 +114,59 @@ def test_flbt_on_the_sparse_descriptor_wing_agrees_with_dense():
         assert float(np.max(_sigma_max(r_lr.freqresp(w) - r_de.freqresp(w)))) <= 0.05 * err_de
 
 
+@pytest.fixture(scope="module")
+def wing20():
+    """20 sections, Asjes 2 %, one gust profile, tip heave: lightly damped, badly scaled."""
+    from wingrom.aero import Wing
+
+    return Wing.paper(n_sections=20).sparse_state_space(
+        40.0, damping="asjes", zeta=0.02, gust="uniform"
+    )
+
+
+def _assert_roms_agree(g, lr, de, band, orders=(4, 8)):
+    """Low-rank ROMs within 1 % of the dense ROM's error on a grid (sparse solves)."""
+    w = np.linspace(0.0, band[1], 40) if band else np.r_[0.0, np.geomspace(1e-1, 1e4, 40)]
+    G = g.freqresp(w)
+    for r in orders:
+        for elim in ("truncate", "spa"):
+            r_lr, r_de = lr.reduce(r, elimination=elim), de.reduce(r, elimination=elim)
+            assert r_lr.is_stable(), (r, elim)
+            err_de = float(np.max(_sigma_max(G - r_de.freqresp(w))))
+            diff = float(np.max(_sigma_max(r_lr.freqresp(w) - r_de.freqresp(w))))
+            assert diff <= 0.01 * err_de, (r, elim, diff, err_de)
+
+
+def test_adi_stalls_on_the_wing_and_auto_integrates_the_gramians(wing20):
+    """bt by ``lyapunov="auto"``: ADI stalls, the whole-axis quadrature takes over."""
+    from wingrom.lti.sparse import coupled_part
+    from wingrom.reduction.lowrank import lowrank_factors
+
+    with pytest.warns(wr.errors.ConvergenceWarning, match=r"integrated by quadrature instead"):
+        factors, info = lowrank_factors(wing20, "bt", lyapunov="auto")
+    assert info.lyapunov == "quadrature" and (wing20.n, info.nstates) == (280, 160)
+    hsv = np.linalg.svd(factors.cross(), compute_uv=False)
+    part = coupled_part(wing20)[0].to_dense()  # the exact cut (test_quadrature)
+    de = wr.Balancer(part, "bt", equilibrate=False)  # same coordinates
+    k = int(np.sum(de.hsv > 1e-6 * de.hsv[0]))
+    assert k >= 20
+    np.testing.assert_allclose(hsv[:k], de.hsv[:k], rtol=1e-6)
+
+
+@pytest.mark.parametrize("method", ["bt", "mflmr"])
+def test_quadrature_solver_on_the_wing_agrees_with_dense(wing20, method):
+    from wingrom.lti.sparse import coupled_part
+
+    band = (0.0, 2 * np.pi * 150.0) if method == "mflmr" else None
+    lr = wr.Balancer(wing20, method, band, solver="quadrature")
+    assert lr.lowrank.lyapunov == "quadrature"
+    de = wr.Balancer(coupled_part(wing20)[0].to_dense(), method, band, equilibrate=False)
+    k = int(np.sum(de.hsv > 1e-6 * de.hsv[0]))
+    assert k >= 10
+    np.testing.assert_allclose(lr.hsv[:k], de.hsv[:k], rtol=1e-6)
+    _assert_roms_agree(wing20, lr, de, band)
+
+
 def test_dense_flbt_on_the_badly_scaled_40_section_wing_agrees_with_lowrank():
     """to_dense() of 40 sections (E^{-1} A entries up to 4e14): the blocked Hammarling
     factor was wrong by ~1e230 there (overflow, zero HSVs); the probe residual redoes it."""
@@ -193,8 +246,9 @@ def test_no_dense_n_by_n_on_the_lowrank_path():
 def test_no_dense_n_by_n_on_the_flbt_quadrature_path():
     """Band Gramians by quadrature, n = 20000 (an n x n array: 3.2 GB): n x k arrays only.
 
-    The peak is the two factors (n x 2m per node), their per-panel pieces and the
-    balancing products: a few times the factors, not an n x n array.
+    The peak is the two raw factors (n x 2m and n x 2p per node, compressed panel by
+    panel at the end), their per-panel pieces and the balancing products: a few times
+    the raw factors, not an n x n array.
     """
     g = _chain(20_000)
     band = (0.0, 2.0)
@@ -207,8 +261,9 @@ def test_no_dense_n_by_n_on_the_flbt_quadrature_path():
         tracemalloc.stop()
     lr = bal.lowrank
     assert lr.controllability.converged and lr.observability.converged
-    factors = lr.controllability.Z.nbytes + lr.observability.Z.nbytes
-    assert peak < 3 * factors, f"peak {peak / 1e6:.0f} MB, factors {factors / 1e6:.0f} MB"
+    nodes = lr.controllability.iterations
+    factors = 8 * g.n * 2 * nodes * (g.ninputs + g.noutputs)
+    assert peak < 3 * factors, f"peak {peak / 1e6:.0f} MB, raw factors {factors / 1e6:.0f} MB"
     assert peak < 0.2 * 8 * g.n**2, f"peak traced allocation {peak / 1e6:.0f} MB"
     w = np.linspace(*band, 5)
     err = np.max(_sigma_max(g.freqresp(w) - rom.freqresp(w)))

@@ -615,3 +615,58 @@ def second_order(M: Any, D: Any, K: Any, B: Any, C: Any) -> SparseStateSpace:
     return SparseStateSpace(
         A, np.vstack([np.zeros_like(Bq), Bq]), np.hstack([Cq, np.zeros_like(Cq)]), E=E
     )
+
+
+def coupled_part(sys: SparseStateSpace) -> tuple[SparseStateSpace, np.ndarray]:
+    """The states that connect an input to an output, and their indices: an exact cut.
+
+    The undirected graph of the pattern of ``|A| + |E|`` (and transposes) splits the
+    states into connected components that share no equation; a component that no input
+    reaches (zero rows of ``B``) or no output sees (zero columns of ``C``) is decoupled
+    from the transfer function for every value of the entries, so keeping the components
+    touched by both gives the same ``C (s E - A)^{-1} B + D`` without a rounding error.
+    The many-section wing's in-plane bending and extension are such components: 3000 of
+    its 7000 states, and the stiffest (its largest poles, about ``1e7`` rad/s).
+
+    Parameters
+    ----------
+    sys : SparseStateSpace
+        The system.
+
+    Returns
+    -------
+    part : SparseStateSpace
+        The kept states' subsystem (``sys`` itself when nothing is cut).
+    index : ndarray
+        The kept states, ascending (``part.A = sys.A[index][:, index]``).
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> g = SparseStateSpace(sp.diags([-1.0, -2.0, -3.0]), [[1.0], [1.0], [0.0]], [[1.0, 0.0, 1.0]])
+    >>> part, index = coupled_part(g)
+    >>> index.tolist(), part.n
+    ([0], 1)
+    """
+    from scipy.sparse.csgraph import connected_components
+
+    A, E = sys.A, sys.E_or_identity
+    pattern = (abs(A) + abs(A.T) + abs(E) + abs(E.T)).tocsr()
+    _, label = connected_components(pattern, directed=False)
+    driven = np.unique(label[np.any(sys.B != 0, axis=1)])
+    seen = np.unique(label[np.any(sys.C != 0, axis=0)])
+    index = np.flatnonzero(np.isin(label, np.intersect1d(driven, seen)))
+    if index.size == sys.n:
+        return sys, index
+    return (
+        SparseStateSpace(
+            A[index][:, index],
+            sys.B[index],
+            sys.C[:, index],
+            sys.D,
+            None if sys.E is None else sys.E[index][:, index],
+            input_names=sys.input_names,
+            output_names=sys.output_names,
+        ),
+        index,
+    )

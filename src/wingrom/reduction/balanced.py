@@ -112,13 +112,16 @@ class Balancer:
         Eigenvalues with ``|Re l| <= imag_tol * max(|l|, 1)`` are taken to lie on the
         imaginary axis, where no stable/unstable split exists: an error.
 
-    solver : {"auto", "dense", "lowrank"}
+    solver : {"auto", "dense", "lowrank", "quadrature"}
         ``"dense"``: Schur-form solvers on ``n x n`` arrays (a
         :class:`~wingrom.lti.sparse.SparseStateSpace` is densified, ``E`` inverted);
         ``"lowrank"``: low-rank factors of the sparse descriptor system (ADI for ``"bt"``
         and ``"mflmr"``, quadrature for ``"flbt"``; those three only,
-        :mod:`wingrom.reduction.lowrank`); ``"auto"``: low-rank for a
-        sparse system with more than 2000 states, dense otherwise.
+        :mod:`wingrom.reduction.lowrank`); ``"quadrature"``: the same with the two
+        Lyapunov equations integrated over the whole axis instead of iterated (lightly
+        damped structures, where ADI stalls); ``"auto"``: low-rank for a sparse system
+        with more than 2000 states, ADI first and quadrature if ADI stalls (with a
+        warning), dense otherwise.
 
     Raises
     ------
@@ -190,8 +193,9 @@ class Balancer:
         self.method = registry.method(method, registry.GRAMIAN_METHODS)
         self.solver = choose_solver(sys, solver, self.method)
         self.lowrank: LowRankInfo | None = None
-        if self.solver == "lowrank":
-            self._init_lowrank(sys, band, rank_tol, equilibrate, snapshot_times)
+        if self.solver in ("lowrank", "quadrature"):
+            lyapunov = {"auto": "auto", "lowrank": "adi"}.get(solver, "quadrature")
+            self._init_lowrank(sys, band, rank_tol, equilibrate, snapshot_times, lyapunov)
             return
         self.sys = as_statespace(as_dense_system(sys))
         n = self.sys.n
@@ -244,7 +248,13 @@ class Balancer:
         self._balanced: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def _init_lowrank(
-        self, sys: Any, band: Any, rank_tol: Any, equilibrate: Any, snapshot_times: Any
+        self,
+        sys: Any,
+        band: Any,
+        rank_tol: Any,
+        equilibrate: Any,
+        snapshot_times: Any,
+        lyapunov: str,
     ) -> None:
         """The low-rank path (:mod:`wingrom.reduction.lowrank`): ``n x k`` factors only."""
         from ..lti.sparse import as_sparse
@@ -278,7 +288,9 @@ class Balancer:
         m, p = self.sys.ninputs, self.sys.noutputs
         self.unstable = StateSpace(np.zeros((0, 0)), np.zeros((0, m)), np.zeros((p, 0)))
         self.nu = 0
-        self.factors, info = lowrank_factors(self.sys, self.method, self.bands)
+        self.factors, info = lowrank_factors(
+            self.sys, self.method, self.bands, lyapunov=lyapunov
+        )
         self.inertia = None
         U, s, Vt = _svd(self.factors.cross())
         # values below rank_tol * sigma_1 are rounding of the factors' product: dropped
@@ -287,7 +299,12 @@ class Balancer:
         self._U, self._V = U, Vt.T
         self.hsv = s
         self.lowrank = LowRankInfo(
-            info.controllability, info.observability, info.band, reliable_count(s, info)
+            info.controllability,
+            info.observability,
+            info.band,
+            reliable_count(s, info),
+            info.lyapunov,
+            info.nstates,
         )
         self._balanced = None
 

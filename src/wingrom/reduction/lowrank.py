@@ -50,22 +50,26 @@ Algebra Appl. 415, 322-343.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ..errors import MethodError
-from ..lti.lowrank import ADIResult, band_factors, band_gramians, lradi
-from ..lti.sparse import SparseStateSpace, as_sparse
+from ..errors import ConvergenceError, ConvergenceWarning, MethodError, WingromError
+from ..lti.lowrank import ADIResult, band_factors, lradi
+from ..lti.quadrature import axis_gramians, band_gramians
+from ..lti.sparse import SparseStateSpace, as_sparse, coupled_part
 from .gramians import GramianFactors, bound_factors, split_rhs
 
 #: Balanced methods the low-rank path implements.
 LOWRANK_METHODS = ("bt", "mflmr", "flbt")
 #: ``solver="auto"`` takes the low-rank path for sparse systems with more states.
 AUTO_DENSE_MAX = 2000
-SOLVERS = ("auto", "dense", "lowrank")
+SOLVERS = ("auto", "dense", "lowrank", "quadrature")
+#: How the low-rank path solves the two Lyapunov equations (``bt``, ``mflmr``).
+LYAPUNOV = ("auto", "adi", "quadrature")
 
 Band = tuple[float, float]
 
@@ -84,6 +88,11 @@ class LowRankInfo:
         :func:`~wingrom.lti.lowrank.band_gramians`' (nodes, panels).
     nreliable : int
         Number of leading HSVs above ``sqrt(eps) sigma_1`` (see the module docstring).
+    lyapunov : str
+        ``"adi"`` or ``"quadrature"``: what gave the factors (``flbt``: quadrature).
+    nstates : int
+        States the factors were computed on: those of
+        :func:`~wingrom.lti.sparse.coupled_part`, the rest being exactly decoupled.
 
     Examples
     --------
@@ -98,19 +107,23 @@ class LowRankInfo:
     observability: ADIResult
     band: dict[str, float] | None
     nreliable: int
+    lyapunov: str = "adi"
+    nstates: int = 0
 
 
 def choose_solver(sys: Any, solver: str, method: str) -> str:
-    """``"dense"`` or ``"lowrank"`` for ``sys`` and the ``solver`` argument.
+    """``"dense"``, ``"lowrank"`` or ``"quadrature"`` for ``sys`` and the ``solver`` argument.
 
     ``"auto"`` takes the low-rank path for a :class:`SparseStateSpace` with more than
     :data:`AUTO_DENSE_MAX` states and a method it implements, the dense path otherwise.
+    ``"quadrature"`` is the low-rank path with the Lyapunov equations integrated rather
+    than iterated (:func:`~wingrom.lti.quadrature.axis_gramians`).
 
     Parameters
     ----------
     sys : StateSpace, SparseStateSpace or control.StateSpace
         The system.
-    solver : {"auto", "dense", "lowrank"}
+    solver : {"auto", "dense", "lowrank", "quadrature"}
         The argument.
     method : str
         Registry name of the balanced method.
@@ -118,12 +131,13 @@ def choose_solver(sys: Any, solver: str, method: str) -> str:
     Returns
     -------
     str
-        ``"dense"`` or ``"lowrank"``.
+        ``"dense"``, ``"lowrank"`` or ``"quadrature"`` (``"auto"`` gives one of the
+        first two).
 
     Raises
     ------
     MethodError
-        For an unknown ``solver``, or ``"lowrank"`` with a method it does not implement.
+        For an unknown ``solver``, or a low-rank one with a method it does not implement.
 
     Examples
     --------
@@ -133,8 +147,10 @@ def choose_solver(sys: Any, solver: str, method: str) -> str:
     ('lowrank', 'dense')
     """
     if solver not in SOLVERS:
-        raise MethodError(f"solver: unknown value {solver!r}; use 'auto', 'dense' or 'lowrank'")
-    if solver == "lowrank" and method not in LOWRANK_METHODS:
+        raise MethodError(
+            f"solver: unknown value {solver!r}; use 'auto', 'dense', 'lowrank' or 'quadrature'"
+        )
+    if solver in ("lowrank", "quadrature") and method not in LOWRANK_METHODS:
         raise MethodError(
             f"solver: the low-rank path implements {', '.join(LOWRANK_METHODS)}, not "
             f"{method!r}; use solver='dense' or one of those methods"
@@ -167,17 +183,73 @@ def as_dense_system(sys: Any) -> Any:
     return sys.to_dense() if isinstance(sys, SparseStateSpace) else sys
 
 
+def _lyapunov_factors(
+    sys: SparseStateSpace,
+    rhs: list[np.ndarray],
+    lyapunov: str,
+    *,
+    tol: float,
+    max_iter: int,
+    quad_tol: float,
+) -> tuple[ADIResult, ADIResult, str]:
+    """The two Lyapunov factors by ADI, by quadrature, or ADI then quadrature (``auto``)."""
+    if lyapunov in ("adi", "auto"):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", ConvergenceWarning)
+            try:
+                rc, ro = lradi(
+                    sys, rhs, [False, True], tol=tol, max_iter=max_iter, compression=False
+                )
+                failed = None
+            except (ConvergenceError, WingromError) as exc:
+                if lyapunov == "adi" or not str(exc).startswith("shifts:"):
+                    raise
+                failed = str(exc)
+        stalled = [w for w in caught if issubclass(w.category, ConvergenceWarning)]
+        if lyapunov == "adi" or (failed is None and not stalled):
+            for w in caught:
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            return rc, ro, "adi"
+        for w in caught:  # what made auto switch is said once, with the switch
+            if not issubclass(w.category, ConvergenceWarning):
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        why = failed or str(stalled[0].message)
+        warnings.warn(
+            f"low-rank ADI did not converge ({why.split(';')[0]}); the Gramians are "
+            "integrated by quadrature instead (solver='quadrature')",
+            ConvergenceWarning,
+            stacklevel=4,
+        )
+    (rc, ro), _ = axis_gramians(sys, rhs, [False, True], tol=quad_tol)
+    return rc, ro, "quadrature"
+
+
+def _padded(r: ADIResult, index: np.ndarray, n: int) -> ADIResult:
+    """``r`` with its factor's rows placed at ``index`` of ``n`` (zeros elsewhere)."""
+    if index.size == n:
+        return r
+    Z = np.zeros((n, r.Z.shape[1]))
+    Z[index] = r.Z
+    return ADIResult(Z, r.residual, r.iterations, r.converged, r.shifts)
+
+
 def lowrank_factors(
     sys: Any,
     method: str,
     bands: Sequence[Band] | None = None,
     *,
+    lyapunov: str = "auto",
     tol: float = 1e-12,
     max_iter: int = 300,
     band_tol: float = 1e-8,
     quad_tol: float = 1e-10,
+    axis_tol: float = 1e-6,
 ) -> tuple[GramianFactors, LowRankInfo]:
     """Low-rank Gramian factors of ``sys`` for ``"bt"``, ``"mflmr"`` or ``"flbt"``.
+
+    The factors are computed on the states that connect an input to an output
+    (:func:`~wingrom.lti.sparse.coupled_part`, an exact cut) and returned with zero
+    rows for the others, so they are those of ``sys``.
 
     Parameters
     ----------
@@ -187,6 +259,12 @@ def lowrank_factors(
         Gramian pair.
     bands : list of (w1, w2), optional
         Validated bands (rad/s), ``"mflmr"`` and ``"flbt"`` (finite) only.
+    lyapunov : {"auto", "adi", "quadrature"}
+        How the two Lyapunov equations of ``bt`` and ``mflmr`` are solved: low-rank ADI
+        (:func:`~wingrom.lti.lowrank.lradi`), quadrature of the resolvent over the whole
+        axis (:func:`~wingrom.lti.quadrature.axis_gramians`; lightly damped structures,
+        where ADI stalls), or ADI and, when it stalls or cannot find shifts, quadrature
+        (with a warning saying so).
     tol : float
         Relative residual of each low-rank ADI solve.
     max_iter : int
@@ -196,7 +274,11 @@ def lowrank_factors(
         (``mflmr``; on rail_1357 ``1e-8`` moves the HSVs by 2e-10 relative, ``1e-10``
         by 3e-11, at 19 instead of 21 complex LUs).
     quad_tol : float
-        Relative error estimate of each quadrature Gramian (``flbt``).
+        Relative error estimate of each band-limited quadrature Gramian (``flbt``).
+    axis_tol : float
+        Relative error estimate of each whole-axis quadrature Gramian (on the
+        40-section wing ``1e-6`` gives the HSVs above ``1e-6 sigma_1`` to 1.8e-8 of the
+        dense ones, ``1e-5`` to 4.9e-7).
 
     Returns
     -------
@@ -209,7 +291,10 @@ def lowrank_factors(
     Raises
     ------
     MethodError
-        For a method other than ``"bt"``, ``"mflmr"`` and ``"flbt"``.
+        For a method other than ``"bt"``, ``"mflmr"`` and ``"flbt"``, or an unknown
+        ``lyapunov``.
+    WingromError
+        If no state connects an input to an output (the transfer function is ``D``).
 
     Examples
     --------
@@ -217,16 +302,26 @@ def lowrank_factors(
     >>> g = SparseStateSpace(sp.diags([-1.0, -2.0]), [[1.0], [1.0]], [[1.0, 1.0]])
     >>> f, info = lowrank_factors(g, "bt")
     >>> s = np.linalg.svd(f.cross(), compute_uv=False)  # HSVs, and rounding below
-    >>> bool(info.controllability.converged), int(np.sum(s > 1e-12 * s[0]))
-    (True, 2)
+    >>> bool(info.controllability.converged), int(np.sum(s > 1e-12 * s[0])), info.lyapunov
+    (True, 2, 'adi')
     """
-    sys = as_sparse(sys)
+    full = as_sparse(sys)
     if method not in LOWRANK_METHODS:
         raise MethodError(f"method: the low-rank path implements {LOWRANK_METHODS}, not {method!r}")
+    if lyapunov not in LYAPUNOV:
+        raise MethodError(f"lyapunov: unknown value {lyapunov!r}; use one of {LYAPUNOV}")
+    sys, index = coupled_part(full)
+    if index.size == 0:
+        raise WingromError(
+            "sys: no state connects an input to an output (the transfer function is D); "
+            "there is nothing to reduce"
+        )
+    n = full.n
     if method == "flbt":
         rc, ro, stats = band_gramians(sys, bands, tol=quad_tol)
-        factors = GramianFactors(Zc_dense=rc.Z, Zo_dense=ro.Z, E=sys.E)
-        return factors, LowRankInfo(rc, ro, stats, 0)
+        rc, ro = _padded(rc, index, n), _padded(ro, index, n)
+        factors = GramianFactors(Zc_dense=rc.Z, Zo_dense=ro.Z, E=full.E)
+        return factors, LowRankInfo(rc, ro, stats, 0, "quadrature", sys.n)
     B, CT = np.asarray(sys.B), np.ascontiguousarray(sys.C.T)
     L = K = None
     stats = None
@@ -241,11 +336,12 @@ def lowrank_factors(
         L, K = bound_factors(Bt, Bh, sys.C, Ch)
         rhs_c = sys.E_or_identity @ Bh
         rhs_o = np.ascontiguousarray(Ch.T)
-    rc, ro = lradi(
-        sys, [rhs_c, rhs_o], [False, True], tol=tol, max_iter=max_iter, compression=False
+    rc, ro, how = _lyapunov_factors(
+        sys, [rhs_c, rhs_o], lyapunov, tol=tol, max_iter=max_iter, quad_tol=axis_tol
     )
-    factors = GramianFactors(Zc_dense=rc.Z, Zo_dense=ro.Z, L=L, K=K, E=sys.E)
-    return factors, LowRankInfo(rc, ro, stats, 0)
+    rc, ro = _padded(rc, index, n), _padded(ro, index, n)
+    factors = GramianFactors(Zc_dense=rc.Z, Zo_dense=ro.Z, L=L, K=K, E=full.E)
+    return factors, LowRankInfo(rc, ro, stats, 0, how, sys.n)
 
 
 def reliable_count(hsv: np.ndarray, info: LowRankInfo) -> int:
