@@ -40,7 +40,18 @@ MODELS = {
 }
 ORDER = 30
 BAND = (0.0, 1.0)  # rad/s: the rail's poles run from 1.8e-5 rad/s to ~1e3 rad/s
-TOOLS = ("wingrom_bt", "wingrom_mflmr_spa", "pymor_bt")
+TOOLS = (
+    "wingrom_bt",
+    "wingrom_mflmr_spa",
+    "wingrom_bt_tol10",
+    "wingrom_mflmr_spa_tol10",
+    "pymor_bt",
+)
+#: pyMOR's ADI stops at ``||W^T W||_2 <= adi_tol ||B^T B||_2`` with ``adi_tol = 1e-10``
+#: (``pymor.solvers.matrix_equations.adi``), the same residual norm as ``lradi``'s; the
+#: ``_tol10`` rows run wingrom's ADI to that tolerance, the others to its default 1e-12.
+PYMOR_ADI_TOL = 1e-10
+NHSV = 80  # leading HSVs kept in each row, to compare the tools' accuracy
 
 
 def _rss_mb() -> float:
@@ -97,15 +108,18 @@ def run_one(model: str, tool: str) -> dict:
                 return {**row, "time_s": None, "note": "pyMOR not installed"}
             fom = LTIModel.from_matrices(sys_.A, np.array(sys_.B), np.array(sys_.C), E=sys_.E)
             t = time.perf_counter()
-            rom = BTReductor(fom).reduce(ORDER)
+            red = BTReductor(fom)
+            rom = red.reduce(ORDER)
             row["time_s"] = time.perf_counter() - t
             row["order"] = rom.order
+            row["hsv"] = np.asarray(red._hankel_svd()[1])[:NHSV].tolist()
+            row["adi_tol"] = PYMOR_ADI_TOL
         else:
-            method, elim, band = (
-                ("bt", "truncate", None) if tool == "wingrom_bt" else ("mflmr", "spa", BAND)
-            )
+            bt = tool.startswith("wingrom_bt")
+            method, elim, band = ("bt", "truncate", None) if bt else ("mflmr", "spa", BAND)
+            opts = {"tol": PYMOR_ADI_TOL} if tool.endswith("_tol10") else {}
             t = time.perf_counter()
-            bal = wr.Balancer(sys_, method, band, solver="lowrank")
+            bal = wr.Balancer(sys_, method, band, solver="lowrank", solver_options=opts or None)
             rom = bal.reduce(ORDER, elimination=elim)
             row["time_s"] = time.perf_counter() - t
             info = bal.lowrank
@@ -120,6 +134,8 @@ def run_one(model: str, tool: str) -> dict:
                 hsv_reliable=info.nreliable,
                 band_stats=info.band,
                 rom_hinf_note="see checks",
+                adi_tol=opts.get("tol", 1e-12),
+                hsv=bal.hsv[:NHSV].tolist(),
             )
         row["peak_rss_mb"] = _rss_mb()
         return row
@@ -141,6 +157,20 @@ def run_checks(model: str) -> dict:
         return {"model": model, **_checks(sys_, bals), "peak_rss_mb": _rss_mb()}
 
 
+def _hsv_agreement(mine: dict) -> dict:
+    """Largest relative HSV difference (above 1e-6 sigma_1) against ``wingrom_bt``."""
+    ref = np.asarray(mine["wingrom_bt"].get("hsv", []))
+    if ref.size == 0:
+        return {}
+    k = int(np.sum(ref > 1e-6 * ref[0]))
+    out = {"hsv_above_1e-6": k}
+    for tool in ("wingrom_bt_tol10", "pymor_bt"):
+        h = np.asarray(mine.get(tool, {}).get("hsv", []))
+        if h.size >= k:
+            out[tool] = float(np.max(np.abs(h[:k] - ref[:k]) / ref[:k]))
+    return out
+
+
 def _child(args: list[str]) -> dict:
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
     env["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + env.get("PYTHONPATH", "")
@@ -155,7 +185,7 @@ def _child(args: list[str]) -> dict:
 def main() -> None:
     from wingrom.lti._files import write_text
 
-    rows, checks = [], []
+    rows, checks, summary = [], [], []
     for model, path in MODELS.items():
         if not path.exists():
             print(f"{model}: not found at {path}; skipped")
@@ -169,12 +199,18 @@ def main() -> None:
                 + (f"{t:8.2f} s" if t is not None else "     n/a  ")
                 + f"  peak RSS {row.get('peak_rss_mb', float('nan')):7.0f} MB"
             )
-        mine = {r["tool"]: r.get("time_s") for r in rows if r.get("model") == model}
-        if mine.get("pymor_bt"):
+        mine = {r["tool"]: r for r in rows if r.get("model") == model}
+        if mine.get("pymor_bt", {}).get("time_s"):
+            ref = mine["pymor_bt"]["time_s"]
             print(
-                f"{model:11s} ratios to pyMOR: bt {mine['wingrom_bt'] / mine['pymor_bt']:.2f}x, "
-                f"mflmr+SPA {mine['wingrom_mflmr_spa'] / mine['pymor_bt']:.2f}x"
+                f"{model:11s} ratios to pyMOR: bt {mine['wingrom_bt']['time_s'] / ref:.2f}x "
+                f"({mine['wingrom_bt_tol10']['time_s'] / ref:.2f}x at tol 1e-10), mflmr+SPA "
+                f"{mine['wingrom_mflmr_spa']['time_s'] / ref:.2f}x "
+                f"({mine['wingrom_mflmr_spa_tol10']['time_s'] / ref:.2f}x at tol 1e-10)"
             )
+            accuracy = _hsv_agreement(mine)
+            summary.append({"model": model, **accuracy})
+            print(f"{model:11s} HSVs above 1e-6 sigma_1 against wingrom_bt (tol 1e-12): {accuracy}")
         if model != "rail_1357" and "--no-checks" not in sys.argv:
             chk = _child(["--checks", model])
             checks.append(chk)
@@ -187,7 +223,9 @@ def main() -> None:
         "blas_threads": 1,
         "order": ORDER,
         "mflmr_band_rad_s": BAND,
+        "pymor_adi_tol": PYMOR_ADI_TOL,
         "rows": rows,
+        "hsv_agreement": summary,
         "checks": checks,
     }
     write_text(OUT, json.dumps(result, indent=2, default=float) + "\n")

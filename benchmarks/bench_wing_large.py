@@ -198,8 +198,7 @@ def _reduce(wing, sections: int, method: str, dense_reference: bool) -> dict:
             np.max(np.abs(bal.hsv[:k] - de.hsv[:k]) / de.hsv[:k])
         )
         out["rom8_lowrank_vs_dense"] = (
-            float(np.max(np.abs(bal.reduce(8).freqresp(w_in) - de.reduce(8).freqresp(w_in))))
-            / gmax
+            float(np.max(np.abs(bal.reduce(8).freqresp(w_in) - de.reduce(8).freqresp(w_in)))) / gmax
         )
     return out
 

@@ -139,7 +139,7 @@ def test_coupled_part_of_the_wing_drops_in_plane_bending_and_extension():
     from wingrom.aero import Wing
 
     g = Wing.paper(n_sections=10).sparse_state_space(40.0, gust="uniform")
-    part, index = coupled_part(g)
+    part, _ = coupled_part(g)
     assert (g.n, part.n) == (140, 80)  # 6 DOF x 2 + 2 lag -> 3 DOF x 2 + 2 lag per section
     w = np.linspace(0.0, 900.0, 7)
     np.testing.assert_allclose(part.freqresp(w), g.freqresp(w), rtol=1e-12, atol=0)

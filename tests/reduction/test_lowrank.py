@@ -19,7 +19,7 @@ from benchdata import bench_path
 import wingrom as wr
 from wingrom.errors import MethodError
 from wingrom.lti.sparse import SparseStateSpace
-from wingrom.reduction.lowrank import choose_solver
+from wingrom.reduction.lowrank import choose_solver, lowrank_factors
 
 RAIL_BAND = (0.0, 1.0)  # rad/s; the rail's poles reach from 1.8e-5 to ~1e3 rad/s
 WING_BAND = (0.0, 2 * np.pi * 30)
@@ -140,7 +140,6 @@ def _assert_roms_agree(g, lr, de, band, orders=(4, 8)):
 def test_adi_stalls_on_the_wing_and_auto_integrates_the_gramians(wing20):
     """bt by ``lyapunov="auto"``: ADI stalls, the whole-axis quadrature takes over."""
     from wingrom.lti.sparse import coupled_part
-    from wingrom.reduction.lowrank import lowrank_factors
 
     with pytest.warns(wr.errors.ConvergenceWarning, match=r"integrated by quadrature instead"):
         factors, info = lowrank_factors(wing20, "bt", lyapunov="auto")
@@ -213,6 +212,21 @@ def test_lowrank_bad_options(rail):
         wr.Balancer(rail, "bt", band=(0.0, 1.0), solver="lowrank")
     with pytest.raises(wr.BandError, match=r"^band:"):
         wr.Balancer(rail, "mflmr", solver="lowrank")
+    with pytest.raises(MethodError, match=r"^solver_options: unknown key\(s\) \['adi_tol'\]"):
+        wr.Balancer(rail, "bt", solver="lowrank", solver_options={"adi_tol": 1e-10})
+    with pytest.raises(MethodError, match=r"^solver_options: the dense path takes none"):
+        wr.Balancer(rail, "bt", solver="dense", solver_options={"tol": 1e-10})
+    with pytest.raises(wr.WingromError, match=r"^solver_options\['tol'\]"):
+        wr.Balancer(rail, "bt", solver="lowrank", solver_options={"tol": -1.0})
+    with pytest.raises(MethodError, match=r"^lyapunov: unknown value 'lu'"):
+        lowrank_factors(rail, "bt", lyapunov="lu")
+
+
+def test_solver_options_reach_the_adi(rail):
+    """A looser ADI tolerance stops earlier, at a residual between the two tolerances."""
+    loose = wr.Balancer(rail, "bt", solver="lowrank", solver_options={"tol": 1e-6})
+    res = loose.lowrank.controllability.residual
+    assert 1e-12 < res <= 1e-6 and loose.lowrank.controllability.converged
 
 
 def _chain(n, seed=1):

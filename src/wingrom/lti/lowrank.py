@@ -83,6 +83,15 @@ class ADIResult:
     shifts: np.ndarray
 
 
+#: A new shift within this fraction of its real part of a shift used before takes that
+#: shift and its stored LU: about the same ADI step without a new factorisation (the
+#: rails: rail_5177 ``mflmr`` 69 -> 25 LUs for 69 -> 77 steps, same HSVs to 1e-10).
+#: Relative to the real part, so a lightly damped pair keeps its own frequency.
+_REUSE = 0.5
+#: LUs kept for reuse (the least recently used is dropped when full).
+_CACHE = 16
+
+
 def _orth(X: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
     """Orthonormal basis of range(X) (rank-revealing by the SVD of the R factor)."""
     if X.shape[1] == 0:
@@ -197,7 +206,8 @@ def lradi(
 
     Equation ``i`` is ``A X E^T + E X A^T + F F^T = 0`` for ``trans[i] = False`` and
     ``A^T X E + E^T X A + F F^T = 0`` for ``True``, with ``F = rhs[i]``. All run with
-    one shift sequence, so each shift costs one sparse LU of ``A + p E``; an equation
+    one shift sequence, so each shift costs one sparse LU of ``A + p E`` (and a shift
+    within half its real part of a recent one reuses that one's LU); an equation
     stops when its relative residual ``||R||_2 / ||F F^T||_2`` is at most ``tol``.
 
     Parameters
@@ -275,6 +285,7 @@ def lradi(
     queue: list[complex] = [] if fixed is None else list(fixed)
     newest: list[np.ndarray] = [w for w in W]
     steps = 0
+    cache: dict[complex, object] = {}
     stalled = False
     batch_start = np.inf
     while steps < max_iter and not all(done):
@@ -300,9 +311,18 @@ def lradi(
                         "pencil has no eigenvalue off the imaginary axis); pass shifts="
                     )
         p = queue.pop(0)
+        near = [q for q in cache if abs(q - p) <= _REUSE * abs(p.real)]
+        if near:  # a shift this close does about as much: its LU is reused
+            p = min(near, key=lambda q: abs(q - p))
+            lu = cache.pop(p)
+        else:
+            real = p.imag == 0
+            M = sys.A + (p.real if real else p) * E
+            lu = sparse_lu(M, "shifts", f"A + p E at the shift p={p:.6g}")
+        cache[p] = lu
+        if len(cache) > _CACHE:
+            cache.pop(next(iter(cache)))
         real = p.imag == 0
-        M = sys.A + (p.real if real else p) * E
-        lu = sparse_lu(M, "shifts", f"A + p E at the shift p={p:.6g}")
         used.append(p)
         steps += 1 if real else 2
         for i, w in enumerate(W):

@@ -20,6 +20,7 @@ _OPTIONS = {
         "balancing",
         "imag_tol",
         "solver",
+        "solver_options",
     ),
     "modal": (),
     "snapshot": ("u", "dt"),
@@ -84,7 +85,8 @@ def reduce(
     **options
         Balanced: ``rank_tol``, ``equilibrate``, ``snapshot_times`` (bpod),
         ``balancing`` (``"sr"`` or ``"bfsr"``), ``solver`` (``"auto"``, ``"dense"``,
-        ``"lowrank"``; see :class:`~wingrom.reduction.balanced.Balancer`). pod: ``u``
+        ``"lowrank"``, ``"quadrature"``) and ``solver_options``; see
+        :class:`~wingrom.reduction.balanced.Balancer`. pod: ``u``
         and ``dt`` (the training input). irka: ``shift_tol`` (its convergence
         tolerance), ``max_iter``, ``seed``.
 

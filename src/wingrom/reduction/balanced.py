@@ -38,7 +38,14 @@ from ..lti.schur import SchurForm
 from ..lti.system import StateSpace, as_statespace
 from . import registry
 from .gramians import GRAMIAN_PAIRS, GramianFactors
-from .lowrank import LowRankInfo, as_dense_system, choose_solver, lowrank_factors, reliable_count
+from .lowrank import (
+    LowRankInfo,
+    as_dense_system,
+    check_solver_options,
+    choose_solver,
+    lowrank_factors,
+    reliable_count,
+)
 from .unstable import IMAG_TOL, add_unstable, split_unstable
 
 
@@ -122,6 +129,11 @@ class Balancer:
         damped structures, where ADI stalls); ``"auto"``: low-rank for a sparse system
         with more than 2000 states, ADI first and quadrature if ADI stalls (with a
         warning), dense otherwise.
+    solver_options : dict, optional
+        Tolerances of the low-rank path (:data:`~wingrom.reduction.lowrank.SOLVER_OPTIONS`,
+        passed to :func:`~wingrom.reduction.lowrank.lowrank_factors`): ``tol`` (ADI
+        relative residual, default ``1e-12``; pyMOR's is ``1e-10``), ``max_iter``,
+        ``band_tol``, ``quad_tol``, ``axis_tol``. An error with the dense path.
 
     Raises
     ------
@@ -189,9 +201,11 @@ class Balancer:
         snapshot_times: Any = None,
         imag_tol: float = IMAG_TOL,
         solver: str = "auto",
+        solver_options: dict[str, Any] | None = None,
     ) -> None:
         self.method = registry.method(method, registry.GRAMIAN_METHODS)
         self.solver = choose_solver(sys, solver, self.method)
+        self._solver_options = check_solver_options(solver_options, self.solver)
         self.lowrank: LowRankInfo | None = None
         if self.solver in ("lowrank", "quadrature"):
             lyapunov = {"auto": "auto", "lowrank": "adi"}.get(solver, "quadrature")
@@ -289,7 +303,7 @@ class Balancer:
         self.unstable = StateSpace(np.zeros((0, 0)), np.zeros((0, m)), np.zeros((p, 0)))
         self.nu = 0
         self.factors, info = lowrank_factors(
-            self.sys, self.method, self.bands, lyapunov=lyapunov
+            self.sys, self.method, self.bands, lyapunov=lyapunov, **self._solver_options
         )
         self.inertia = None
         U, s, Vt = _svd(self.factors.cross())

@@ -58,6 +58,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import ConvergenceError, ConvergenceWarning, MethodError, WingromError
+from ..lti._checks import integer, positive_float
 from ..lti.lowrank import ADIResult, band_factors, lradi
 from ..lti.quadrature import axis_gramians, band_gramians
 from ..lti.sparse import SparseStateSpace, as_sparse, coupled_part
@@ -68,6 +69,8 @@ LOWRANK_METHODS = ("bt", "mflmr", "flbt")
 #: ``solver="auto"`` takes the low-rank path for sparse systems with more states.
 AUTO_DENSE_MAX = 2000
 SOLVERS = ("auto", "dense", "lowrank", "quadrature")
+#: Tolerances of the low-rank path a ``Balancer`` passes on (``solver_options``).
+SOLVER_OPTIONS = ("tol", "max_iter", "band_tol", "quad_tol", "axis_tol")
 #: How the low-rank path solves the two Lyapunov equations (``bt``, ``mflmr``).
 LYAPUNOV = ("auto", "adi", "quadrature")
 
@@ -159,6 +162,55 @@ def choose_solver(sys: Any, solver: str, method: str) -> str:
         large = isinstance(sys, SparseStateSpace) and sys.n > AUTO_DENSE_MAX
         return "lowrank" if large and method in LOWRANK_METHODS else "dense"
     return solver
+
+
+def check_solver_options(options: Any, solver: str) -> dict[str, Any]:
+    """Validated ``solver_options`` of a ``Balancer`` (a copy; ``{}`` for ``None``).
+
+    Parameters
+    ----------
+    options : dict or None
+        Keys from :data:`SOLVER_OPTIONS`.
+    solver : str
+        The chosen path (``choose_solver``): options are for the low-rank path only.
+
+    Returns
+    -------
+    dict
+        The options, values checked (positive tolerances, ``max_iter >= 1``).
+
+    Raises
+    ------
+    MethodError
+        For an unknown key, or options with the dense path.
+    WingromError
+        For a value out of range (the message names the key).
+
+    Examples
+    --------
+    >>> check_solver_options({"tol": 1e-10}, "lowrank")
+    {'tol': 1e-10}
+    """
+    if options is None:
+        return {}
+    if not isinstance(options, dict):
+        raise MethodError(f"solver_options: must be a dict with keys from {SOLVER_OPTIONS}")
+    unknown = sorted(set(options) - set(SOLVER_OPTIONS))
+    if unknown:
+        raise MethodError(
+            f"solver_options: unknown key(s) {unknown}; the low-rank path takes {SOLVER_OPTIONS}"
+        )
+    if options and solver == "dense":
+        raise MethodError(
+            "solver_options: the dense path takes none; drop them or use solver='lowrank'"
+        )
+    out: dict[str, Any] = {}
+    for key, value in options.items():
+        if key == "max_iter":
+            out[key] = integer(value, f"solver_options['{key}']", low=1)
+        else:
+            out[key] = positive_float(value, f"solver_options['{key}']")
+    return out
 
 
 def as_dense_system(sys: Any) -> Any:
