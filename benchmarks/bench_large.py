@@ -14,7 +14,9 @@ HSVs (those the low-rank factors resolve). Writes benchmarks/results/large.json.
 
 Run: ``python benchmarks/bench_large.py`` (about 15 minutes on this machine, most of it the
 200 full-model solves of rail_20209 for the checks; ``--no-checks`` keeps the checks of the
-last full run).
+last full run; ``--repeat N`` runs every tool N times, interleaved, and reports the fastest
+run of each, ``time_s``, beside all of them, ``times_s``: this shared virtual machine's
+timings of one and the same run move by up to 40 %).
 """
 
 from __future__ import annotations
@@ -186,19 +188,30 @@ def main() -> None:
     from wingrom.lti._files import write_text
 
     rows, checks, summary = [], [], []
+    repeat = int(sys.argv[sys.argv.index("--repeat") + 1]) if "--repeat" in sys.argv else 1
     for model, path in MODELS.items():
         if not path.exists():
             print(f"{model}: not found at {path}; skipped")
             continue
-        for tool in TOOLS:
-            row = _child(["--one", model, tool])
-            rows.append(row)
-            t = row.get("time_s")
-            print(
-                f"{model:11s} {tool:18s} "
-                + (f"{t:8.2f} s" if t is not None else "     n/a  ")
-                + f"  peak RSS {row.get('peak_rss_mb', float('nan')):7.0f} MB"
-            )
+        runs: dict[str, list[dict]] = {tool: [] for tool in TOOLS}
+        for rep in range(repeat):  # the tools interleaved, so slow spells hit them alike
+            for tool in TOOLS:
+                row = _child(["--one", model, tool])
+                row["repeat"] = rep
+                runs[tool].append(row)
+                t = row.get("time_s")
+                print(
+                    f"{model:11s} {tool:24s} "
+                    + (f"{t:8.2f} s" if t is not None else "     n/a  ")
+                    + f"  peak RSS {row.get('peak_rss_mb', float('nan')):7.0f} MB"
+                )
+        for those in runs.values():
+            times = [r["time_s"] for r in those if r.get("time_s") is not None]
+            best = dict(those[0])
+            if times:
+                best["time_s"] = min(times)
+                best["times_s"] = times
+            rows.append(best)
         mine = {r["tool"]: r for r in rows if r.get("model") == model}
         if mine.get("pymor_bt", {}).get("time_s"):
             ref = mine["pymor_bt"]["time_s"]
@@ -224,6 +237,7 @@ def main() -> None:
         "order": ORDER,
         "mflmr_band_rad_s": BAND,
         "pymor_adi_tol": PYMOR_ADI_TOL,
+        "repeat": repeat,
         "rows": rows,
         "hsv_agreement": summary,
         "checks": checks,

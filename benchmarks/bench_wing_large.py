@@ -14,7 +14,8 @@
    ``bt`` and ``mflmr`` (0-150 Hz) with ``solver="quadrature"`` (the Lyapunov equations
    integrated over the whole axis) and the low-rank ``flbt`` in 0-150 Hz (band Gramians
    by quadrature) reduce it. Reference in the same run: the dense path on the coupled
-   states at 13 and 40 sections (``equilibrate=False``, the same coordinates). On 500
+   states at 13 and 40 sections (``mflmr`` with ``equilibrate=False``, the same
+   coordinates; ``bt`` and ``flbt``, whose HSVs do not depend on them, TB01ID-scaled). On 500
    sections: the time of ``Balancer(...)`` and ROM errors at 60 frequencies in band and
    40 above it against sparse solves of the full model, stability of orders 1-14, and
    for ``bt`` the error against twice the sum of the neglected HSVs.
@@ -190,7 +191,9 @@ def _reduce(wing, sections: int, method: str, dense_reference: bool) -> dict:
         t = time.perf_counter()
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            de = wr.Balancer(part, method, band, equilibrate=False)
+            # mflmr's |.| of the GA right-hand side depends on the coordinates: the same ones
+            # on both paths; bt's and flbt's HSVs do not, so TB01ID may scale the dense one
+            de = wr.Balancer(part, method, band, equilibrate=method != "mflmr")
         out["dense_s"] = time.perf_counter() - t
         k = int(np.sum(de.hsv > 1e-6 * de.hsv[0]))
         out["hsv_above_1e-6"] = k
