@@ -8,6 +8,7 @@ these pieces and nothing here imports from them:
 * :mod:`~wingrom.lti.io`: :func:`load` and :func:`save` (``.npz``, ``.mat``; MatrixMarket in);
 * :mod:`~wingrom.lti.sparse`: :class:`SparseStateSpace`, large sparse descriptor systems;
 * :mod:`~wingrom.lti.lowrank`: low-rank ADI Gramian factors and ``S(omega) B`` of those;
+* :mod:`~wingrom.lti.quadrature`: Gramian factors by quadrature of the resolvent;
 * :mod:`~wingrom.lti.schur`: the one real Schur form of ``A`` every solver reuses;
 * :mod:`~wingrom.lti.lyapunov`: Cholesky factors of Gramians (blocked Hammarling);
 * :mod:`~wingrom.lti.bands`: frequency bands and ``S(omega)`` of paper eq 7;

@@ -23,9 +23,15 @@ model ``(W^T A T, W^T B, C T, D)`` is a standard state space. Only ``n x k`` fac
 ``flbt``
     The Gawronski-Juang band-limited Gramians themselves, ``(1/2 pi) int_Omega x x^H``,
     by adaptive Gauss quadrature of the resolvent
-    (:func:`wingrom.lti.lowrank.band_gramians`): no Lyapunov equation, so it works where
+    (:func:`wingrom.lti.quadrature.band_gramians`): no Lyapunov equation, so it works where
     ADI stalls (the lightly damped, strongly non-normal wing); finite bands only, and
     the reduced model is not guaranteed stable (check it).
+
+``solver="quadrature"`` (and ``"auto"`` when ADI stalls) replaces the two ADI solves of
+``bt`` and ``mflmr`` by the same quadrature over the whole imaginary axis
+(:func:`wingrom.lti.quadrature.axis_gramians`), with the same right-hand sides. Before any
+of it, the states no input reaches or no output sees are cut exactly
+(:func:`wingrom.lti.sparse.coupled_part`) and the factors padded with zero rows.
 
 SPA (eq 20) residualises the trailing states of the balanced realisation of order
 ``nmin`` (the numerical rank of ``Zo^T E Zc``), ``W^T A T`` of size ``nmin x nmin``:
@@ -88,7 +94,7 @@ class LowRankInfo:
         ``flbt`` the quadrature's (``residual`` = relative error estimate of the Gramian).
     band : dict or None
         ``mflmr``: :func:`~wingrom.lti.lowrank.band_factors` statistics; ``flbt``:
-        :func:`~wingrom.lti.lowrank.band_gramians`' (nodes, panels).
+        :func:`~wingrom.lti.quadrature.band_gramians`' (nodes, panels).
     nreliable : int
         Number of leading HSVs above ``sqrt(eps) sigma_1`` (see the module docstring).
     lyapunov : str
