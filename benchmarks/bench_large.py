@@ -14,9 +14,10 @@ HSVs (those the low-rank factors resolve). Writes benchmarks/results/large.json.
 
 Run: ``python benchmarks/bench_large.py`` (about 15 minutes on this machine, most of it the
 200 full-model solves of rail_20209 for the checks; ``--no-checks`` keeps the checks of the
-last full run; ``--repeat N`` runs every tool N times, interleaved, and reports the fastest
-run of each, ``time_s``, beside all of them, ``times_s``: this shared virtual machine's
-timings of one and the same run move by up to 40 %).
+last full run, ``--only-checks`` the timed rows of the last run; ``--repeat N`` runs every
+tool N times, interleaved, and reports the fastest run of each, ``time_s``, beside all of
+them, ``times_s``: this shared virtual machine's timings of one and the same run move by up
+to 40 %).
 """
 
 from __future__ import annotations
@@ -189,11 +190,24 @@ def main() -> None:
 
     rows, checks, summary = [], [], []
     repeat = int(sys.argv[sys.argv.index("--repeat") + 1]) if "--repeat" in sys.argv else 1
+    only_checks = "--only-checks" in sys.argv  # keep the timed rows, redo the checks
+    last = json.loads(OUT.read_text()) if OUT.is_file() else {}
+    kept_rows = last.get("rows", [])
+    if only_checks:
+        summary = last.get("hsv_agreement", [])
+        repeat = last.get("repeat", 1)
     for model, path in MODELS.items():
         if not path.exists():
             print(f"{model}: not found at {path}; skipped")
             continue
         runs: dict[str, list[dict]] = {tool: [] for tool in TOOLS}
+        if only_checks:
+            rows += [r for r in kept_rows if r.get("model") == model]
+            chk = _child(["--checks", model]) if model != "rail_1357" else None
+            if chk:
+                checks.append(chk)
+                print(f"{model:11s} checks: {json.dumps(chk)}")
+            continue
         for rep in range(repeat):  # the tools interleaved, so slow spells hit them alike
             for tool in TOOLS:
                 row = _child(["--one", model, tool])

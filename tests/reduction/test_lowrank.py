@@ -282,3 +282,27 @@ def test_no_dense_n_by_n_on_the_flbt_quadrature_path():
     w = np.linspace(*band, 5)
     err = np.max(_sigma_max(g.freqresp(w) - rom.freqresp(w)))
     assert err <= 1e-3 * np.max(_sigma_max(g.freqresp(w)))
+
+
+def test_svd_of_the_cross_product_by_a_certified_sketch(monkeypatch):
+    """Numerically low rank: the sketch's SVD; full rank: the full SVD; both vs LAPACK's."""
+    from wingrom.reduction import balanced
+
+    rng = np.random.default_rng(3)
+    shapes = []
+    svd = balanced._svd
+    monkeypatch.setattr(balanced, "_svd", lambda M: shapes.append(M.shape) or svd(M))
+    L, R = rng.standard_normal((700, 150)), rng.standard_normal((150, 900))
+    M = (L * np.geomspace(1.0, 1e-14, 150)) @ R
+    tol = 700 * np.finfo(float).eps
+    U, s, Vt = balanced._svd_low_rank(M, tol)
+    ref = np.linalg.svd(M, compute_uv=False)
+    k = int(np.sum(ref > tol * ref[0]))
+    assert shapes == [(256, 900)] and k > 100
+    np.testing.assert_allclose(s[:k], ref[:k], rtol=0, atol=1e-12 * ref[0])
+    np.testing.assert_allclose((U[:, :k] * s[:k]) @ Vt[:k], M, atol=1e-11 * ref[0])
+    shapes.clear()
+    F = rng.standard_normal((600, 700))
+    s_full = balanced._svd_low_rank(F, tol)[1]
+    assert shapes[-1] == (600, 700)  # the sketch could not certify: the full SVD
+    np.testing.assert_allclose(s_full, np.linalg.svd(F, compute_uv=False), rtol=1e-12)

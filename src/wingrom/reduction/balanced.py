@@ -70,6 +70,30 @@ def _svd(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return sla.svd(M, full_matrices=False, check_finite=False, lapack_driver="gesvd")
 
 
+def _svd_low_rank(M: np.ndarray, rank_tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Thin SVD of ``M`` down to ``rank_tol * sigma_1``, through a certified range sketch.
+
+    ``Q = orth(M G)`` for a Gaussian ``G`` (fixed seed) with ``l`` columns; the SVD of ``Q^T
+    M`` is taken when the exact remainder ``||M - Q Q^T M||_F`` is at most ``rank_tol
+    sigma_1``, so no singular value moves by more than the rank cut itself (Weyl), the level
+    below which they are rounding of the factors' product anyway; else ``l`` doubles, and
+    at half the size of ``M`` its full SVD is taken. On the
+    low-rank path ``M = Zo^T E Zc`` is about ``1000 x 1000`` of numerical rank ~150 (the
+    rails), and the full SVD was a fifth of ``mflmr``'s time on rail_1357.
+    """
+    k = min(M.shape)
+    rng = np.random.default_rng(0)
+    width = 256
+    while width < 0.5 * k:
+        Q, _ = sla.qr(M @ rng.standard_normal((M.shape[1], width)), mode="economic")
+        B = Q.T @ M
+        U, s, Vt = _svd(B)
+        if s.size and np.linalg.norm(M - Q @ B) <= rank_tol * s[0]:
+            return Q @ U, s, Vt
+        width *= 2
+    return _svd(M)
+
+
 class Balancer:
     """Balanced reduction of an LTI system with a chosen Gramian pair.
 
@@ -306,7 +330,7 @@ class Balancer:
             self.sys, self.method, self.bands, lyapunov=lyapunov, **self._solver_options
         )
         self.inertia = None
-        U, s, Vt = _svd(self.factors.cross())
+        U, s, Vt = _svd_low_rank(self.factors.cross(), self.rank_tol)
         # values below rank_tol * sigma_1 are rounding of the factors' product: dropped
         self.nmin = int(np.sum(s > self.rank_tol * s[0])) if s.size and s[0] > 0 else 0
         s, U, Vt = s[: self.nmin], U[:, : self.nmin], Vt[: self.nmin]
