@@ -306,3 +306,26 @@ def test_svd_of_the_cross_product_by_a_certified_sketch(monkeypatch):
     s_full = balanced._svd_low_rank(F, tol)[1]
     assert shapes[-1] == (600, 700)  # the sketch could not certify: the full SVD
     np.testing.assert_allclose(s_full, np.linalg.svd(F, compute_uv=False), rtol=1e-12)
+
+
+def test_no_dense_n_by_n_on_the_axis_quadrature_path():
+    """``bt`` by whole-axis quadrature, n = 12000 (an n x n array: 1.15 GB): n x k arrays only.
+
+    The peak is the raw factors (n x 2(m + p) per node) and their panel pieces, not n x n.
+    """
+    g = _chain(12_000)
+    tracemalloc.start()
+    try:
+        bal = wr.Balancer(g, "bt", solver="quadrature")
+        rom = bal.reduce(10)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    lr = bal.lowrank
+    assert lr.lyapunov == "quadrature" and lr.controllability.converged
+    raw = 8 * g.n * 2 * lr.controllability.iterations * (g.ninputs + g.noutputs)
+    assert peak < 2 * raw, f"peak {peak / 1e6:.0f} MB, raw factors {raw / 1e6:.0f} MB"
+    assert peak < 0.6 * 8 * g.n**2, f"peak traced allocation {peak / 1e6:.0f} MB"
+    w = np.logspace(-2, 2, 7)
+    assert rom.is_stable()
+    assert np.max(_sigma_max(g.freqresp(w) - rom.freqresp(w))) <= bal.error_bound(10)
