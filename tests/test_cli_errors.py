@@ -65,6 +65,15 @@ CASES = {
         ["--band-hz", "150 0", "Hz"],
     ),
     "argparse: missing --out": (["reduce", "{m.npz}", "--order", "1"], ["--out"]),
+    "reduce --solver lowrank with modal": (
+        ["reduce", "{m.npz}", "--order", "1", "--method", "modal", "--solver", "lowrank"]
+        + ["--out", "{m.npz}"],
+        ["--solver", "modal"],
+    ),
+    "argparse: --solver sparse": (
+        ["reduce", "{m.npz}", "--order", "1", "--solver", "sparse", "--out", "{m.npz}"],
+        ["--solver", "sparse"],
+    ),
     "argparse: unknown flag": (["info", "{m.npz}", "--bogus"], ["--bogus"]),
     "argparse: bad number": (["info", "{m.npz}", "--hsv", "many"], ["--hsv", "many"]),
     "flutter --vmin 100 --vmax 10": (["flutter", "--vmin", "100", "--vmax", "10"], ["--vmax"]),
@@ -122,6 +131,20 @@ def test_reduce_prints_the_name_it_wrote(files, capsys, tmp_path):
     rc, out, _ = _run([*argv, str(tmp_path / "RES.NPZ")], capsys)
     assert rc == 0 and out.strip().endswith(f"wrote {tmp_path / 'RES.NPZ'}")
     assert wr.load(tmp_path / "RES.NPZ").n == 1
+
+
+def test_reduce_a_sparse_model_on_the_low_rank_path(tmp_path, capsys):
+    """``--sparse --solver lowrank``: the CLI's ROM is the Balancer's (SPA, the default)."""
+    from benchdata import bench_path
+
+    out = tmp_path / "rom.npz"
+    argv = ["reduce", str(bench_path("rail_1357")), "--sparse", "--solver", "lowrank"]
+    rc, text, _ = _run([*argv, "--method", "bt", "--order", "10", "--out", str(out)], capsys)
+    assert rc == 0 and "reduced 1357 -> 10 states with bt/spa" in text
+    g = wr.load(bench_path("rail_1357"), sparse=True)
+    ref = wr.Balancer(g, "bt", solver="lowrank").reduce(10, elimination="spa")
+    w = [1e-4, 1e-2, 1.0]
+    np.testing.assert_allclose(wr.load(out).freqresp(w), ref.freqresp(w), rtol=1e-10)
 
 
 def test_info_of_a_static_gain(tmp_path, capsys):

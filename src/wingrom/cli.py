@@ -21,7 +21,7 @@ import numpy as np
 from .errors import ConfigError, UnstableSystemError, WingromError
 from .lti._files import check_target
 from .reduction import registry
-from .reduction.registry import ELIMINATIONS, METHODS
+from .reduction.registry import ELIMINATIONS, METHODS, SOLVERS
 from .study import config as cfgmod
 from .study import outdir
 
@@ -291,7 +291,13 @@ def _cmd_reduce(args: argparse.Namespace) -> int:
     allowed = tuple(m for m, i in METHODS.items() if i.kind != "snapshot")
     args.method = registry.method(args.method, allowed, arg="--method")
     check_target(args.out, "--out")  # before the work, not after it
-    sys = load(args.model)
+    balanced = METHODS[args.method].kind == "balanced"
+    if args.solver != "auto" and not balanced:
+        raise WingromError(
+            f"--solver: method {args.method!r} has no Gramians to solve for; drop --solver "
+            "or use a balanced method (bt, flbt, mflmr, ...)"
+        )
+    sys = load(args.model, sparse=True) if args.sparse else load(args.model)
     band = None
     if METHODS[args.method].banded:
         lo, hi = args.band_hz
@@ -300,7 +306,8 @@ def _cmd_reduce(args: argparse.Namespace) -> int:
         band = (2 * np.pi * lo, 2 * np.pi * hi)
     t0 = time.perf_counter()
     elim = args.elimination if args.elimination in METHODS[args.method].eliminations else None
-    rom = reduce(sys, args.order, args.method, band, elimination=elim)
+    extra = {"solver": args.solver} if balanced else {}
+    rom = reduce(sys, args.order, args.method, band, elimination=elim, **extra)
     dt = time.perf_counter() - t0
     written = rom.save(args.out)
     if not args.quiet:
@@ -500,7 +507,7 @@ def parser() -> argparse.ArgumentParser:
     k.add_argument("--force", action="store_true", help=FORCE_HELP)
     k.set_defaults(func=_cmd_track)
 
-    r = sub.add_parser("reduce", help="reduce a model file (.npz / .mat)")
+    r = sub.add_parser("reduce", help="reduce a model file (.npz / .mat / MatrixMarket folder)")
     r.add_argument("model")
     r.add_argument("--order", type=int, required=True)
     r.add_argument(
@@ -511,6 +518,19 @@ def parser() -> argparse.ArgumentParser:
     )
     r.add_argument("--band-hz", type=float, nargs=2, default=(0.0, 150.0), metavar=("LO", "HI"))
     r.add_argument("--elimination", default="spa", choices=list(ELIMINATIONS))
+    r.add_argument(
+        "--solver",
+        default="auto",
+        choices=list(SOLVERS),
+        help="Gramians of a balanced method: auto (low-rank for a sparse model above 2000 "
+        "states), dense, lowrank (ADI) or quadrature (docs/large.md)",
+    )
+    r.add_argument(
+        "--sparse",
+        action="store_true",
+        help="read a .mat/.npz model as a sparse descriptor system (E not inverted); a "
+        "folder of MatrixMarket files is always sparse",
+    )
     r.add_argument("--out", required=True, help="output .npz or .mat")
     r.add_argument("--quiet", action="store_true")
     r.set_defaults(func=_cmd_reduce)

@@ -69,12 +69,12 @@ from ..lti.lowrank import ADIResult, band_factors, lradi
 from ..lti.quadrature import axis_gramians, band_gramians
 from ..lti.sparse import SparseStateSpace, as_sparse, coupled_part
 from .gramians import GramianFactors, bound_factors, split_rhs
+from .registry import SOLVERS
 
 #: Balanced methods the low-rank path implements.
 LOWRANK_METHODS = ("bt", "mflmr", "flbt")
 #: ``solver="auto"`` takes the low-rank path for sparse systems with more states.
 AUTO_DENSE_MAX = 2000
-SOLVERS = ("auto", "dense", "lowrank", "quadrature")
 #: Tolerances of the low-rank path a ``Balancer`` passes on (``solver_options``).
 SOLVER_OPTIONS = ("tol", "max_iter", "band_tol", "quad_tol", "axis_tol")
 #: How the low-rank path solves the two Lyapunov equations (``bt``, ``mflmr``).

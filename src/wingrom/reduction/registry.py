@@ -53,6 +53,9 @@ class Method:
 
 
 ELIMINATIONS = ("truncate", "spa")
+#: How a balanced method's Gramians are computed (``Balancer(solver=...)``, ``wingrom
+#: reduce --solver``): see :func:`wingrom.reduction.lowrank.choose_solver`.
+SOLVERS = ("auto", "dense", "lowrank", "quadrature")
 
 METHODS: dict[str, Method] = {
     m.name: m
