@@ -66,8 +66,18 @@ CASES = {
     ),
     "argparse: missing --out": (["reduce", "{m.npz}", "--order", "1"], ["--out"]),
     "reduce --solver lowrank with modal": (
-        ["reduce", "{m.npz}", "--order", "1", "--method", "modal", "--solver", "lowrank"]
-        + ["--out", "{m.npz}"],
+        [
+            "reduce",
+            "{m.npz}",
+            "--order",
+            "1",
+            "--method",
+            "modal",
+            "--solver",
+            "lowrank",
+            "--out",
+            "{m.npz}",
+        ],
         ["--solver", "modal"],
     ),
     "argparse: --solver sparse": (
