@@ -82,8 +82,10 @@ def test_axis_gramians_bad_input():
         axis_gramians(zero)
     with pytest.raises(WingromError, match=r"^trans: give one flag per right-hand side"):
         axis_gramians(g, [g.B], [False, True])
-    with pytest.warns(ConvergenceWarning, match=r"relative error estimate \S+ > tol=1e-14"):
-        axis_gramians(g, tol=1e-14, max_nodes=400)
+    with pytest.raises(WingromError, match=r"^max_nodes: the \d+ start panels alone take"):
+        axis_gramians(g, max_nodes=100)
+    with pytest.warns(ConvergenceWarning, match=r"relative error estimate \S+ > tol=1e-17"):
+        axis_gramians(g, tol=1e-17, max_nodes=700)
 
 
 @pytest.mark.parametrize("bands", [[(0.0, 2.0)], [(0.5, 3.0), (10.0, 40.0)]])

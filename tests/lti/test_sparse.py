@@ -195,6 +195,15 @@ def test_band_factors_symmetric_pencil_matches_the_dense_band_matrix():
     np.testing.assert_allclose(SC, refC, atol=1e-8 * np.abs(refC).max())
 
 
+def test_fixed_shifts_are_used_as_given():
+    """The exact poles as shifts: ADI is exact in n steps (no LU reuse of near shifts)."""
+    poles = [-1.0, -1.4, -1.96, -2.74]
+    g = SparseStateSpace(sp.diags(poles), np.ones((4, 1)), np.ones((1, 4)))
+    res = lradi(g, [g.B], [False], shifts=poles)[0]
+    assert res.iterations == 4 and res.residual <= 1e-28
+    np.testing.assert_array_equal(res.shifts.real, poles)
+
+
 def test_sparse_wing_equals_the_dense_model():
     """The 40-section wing assembled as a sparse descriptor (M not inverted)."""
     from wingrom.aero import Wing

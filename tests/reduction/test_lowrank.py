@@ -222,6 +222,24 @@ def test_lowrank_bad_options(rail):
         lowrank_factors(rail, "bt", lyapunov="lu")
 
 
+def test_auto_raises_on_an_unstable_system_rather_than_integrate():
+    """ADI's instability signal (no progress) is raised; quadrature would build a ROM."""
+    d = -np.linspace(1.0, 50.0, 200)
+    d[0] = 0.5
+    g = SparseStateSpace(sp.diags(d).tocsc(), np.ones((200, 1)), np.ones((1, 200)))
+    with pytest.raises(wr.errors.ConvergenceError, match=r"^shifts: .*unstable"):
+        lowrank_factors(g, "bt", lyapunov="auto")
+
+
+def test_solver_options_that_would_be_ignored_are_errors(rail):
+    with pytest.raises(MethodError, match=r"^solver_options: \['tol'\] do not apply"):
+        wr.Balancer(rail, "bt", solver="quadrature", solver_options={"tol": 1e-10})
+    with pytest.raises(MethodError, match=r"^solver_options: \['band_tol'\] do not apply"):
+        wr.Balancer(rail, "bt", solver="lowrank", solver_options={"band_tol": 1e-6})
+    with pytest.raises(MethodError, match=r"^solver_options: \['axis_tol'\] do not apply"):
+        wr.Balancer(rail, "bt", solver="lowrank", solver_options={"axis_tol": 1e-6})
+
+
 def test_solver_options_reach_the_adi(rail):
     """A looser ADI tolerance stops earlier, at a residual between the two tolerances."""
     loose = wr.Balancer(rail, "bt", solver="lowrank", solver_options={"tol": 1e-6})

@@ -206,8 +206,9 @@ def lradi(
 
     Equation ``i`` is ``A X E^T + E X A^T + F F^T = 0`` for ``trans[i] = False`` and
     ``A^T X E + E^T X A + F F^T = 0`` for ``True``, with ``F = rhs[i]``. All run with
-    one shift sequence, so each shift costs one sparse LU of ``A + p E`` (and a shift
-    within half its real part of a recent one reuses that one's LU); an equation
+    one shift sequence, so each shift costs one sparse LU of ``A + p E`` (and a
+    projection shift within half its real part of a recent one reuses that one's LU);
+    an equation
     stops when its relative residual ``||R||_2 / ||F F^T||_2`` is at most ``tol``.
 
     Parameters
@@ -311,7 +312,8 @@ def lradi(
                         "pencil has no eigenvalue off the imaginary axis); pass shifts="
                     )
         p = queue.pop(0)
-        near = [q for q in cache if abs(q - p) <= _REUSE * abs(p.real)]
+        # projection shifts only: fixed shifts are used exactly as given
+        near = [] if fixed is not None else [q for q in cache if abs(q - p) <= _REUSE * abs(p.real)]
         if near:  # a shift this close does about as much: its LU is reused
             p = min(near, key=lambda q: abs(q - p))
             lu = cache.pop(p)

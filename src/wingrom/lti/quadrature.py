@@ -60,7 +60,8 @@ Band = tuple[float, float]
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 #: Logarithmic start panels per decade of the spectrum (:func:`axis_gramians`).
 PANELS_PER_DECADE = 4
-_CUT = 1e-9
+#: Singular values of a panel's factor below this times ``sqrt(||X||_2)`` are dropped.
+_CUT = 1e-12
 
 
 def _nodes(lo: float, hi: float, c: float | None) -> tuple[np.ndarray, np.ndarray]:
@@ -124,26 +125,26 @@ def _split_error(whole: np.ndarray, left: np.ndarray, right: np.ndarray) -> floa
     return _gram_norm(Z, signs)
 
 
-def _compressed(parts: Sequence[np.ndarray], scale: float, n: int) -> np.ndarray:
+def _compressed(parts: Sequence[np.ndarray], scale: float) -> np.ndarray:
     """``Z`` with ``Z Z^T = sum P P^T`` up to ``1e-24 scale`` (``scale = ||sum P P^T||_2``).
 
     Each panel's factor is compressed on its own (its nodes' resolvents are nearly
-    parallel), then the stack, while narrower than ``n``: nothing ``n x n`` is formed.
-    The cut is that of :func:`~wingrom.lti.lowrank.compress`, relative to the whole
-    Gramian, which keeps what the HSVs of a badly scaled model need.
+    parallel): singular values of ``P`` below ``1e-12 sqrt(scale)`` are dropped, the cut
+    of :func:`~wingrom.lti.lowrank.compress` taken relative to the whole Gramian, which
+    keeps what the HSVs of a badly scaled model need. The stack is not compressed again
+    (a QR of ``n x k`` with ``k`` in the thousands; the balancing's sketched SVD of
+    ``Zo^T E Zc`` does that rank reduction for less), and nothing ``n x n`` is formed.
     """
     cut = _CUT * np.sqrt(scale)
-
-    def _one(Z: np.ndarray) -> np.ndarray:
-        """Compress one factor at the absolute cut."""
-        if Z.shape[1] == 0 or Z.shape[1] >= n:
-            return Z
-        Q, R = sla.qr(Z, mode="economic", check_finite=False)
+    out = []
+    for P in parts:
+        if P.shape[1] == 0:
+            continue
+        Q, R = sla.qr(P, mode="economic", check_finite=False)
         U, s, _ = np.linalg.svd(R)
         keep = s > cut
-        return Q @ (U[:, keep] * s[keep])
-
-    return _one(np.hstack([_one(P) for P in parts]))
+        out.append(Q @ (U[:, keep] * s[keep]))
+    return np.hstack(out) if out else np.zeros((parts[0].shape[0] if parts else 0, 0))
 
 
 def _adaptive(
@@ -158,6 +159,11 @@ def _adaptive(
 ) -> tuple[list[ADIResult], dict[str, int]]:
     """The adaptive panel rule shared by :func:`band_gramians` and :func:`axis_gramians`."""
     k = len(rhs)
+    if 24 * len(edges) > max_nodes:
+        raise WingromError(
+            f"max_nodes: the {len(edges)} start panels alone take {24 * len(edges)} nodes "
+            f"(24 each), more than max_nodes={max_nodes}; raise max_nodes"
+        )
 
     def _halves(lo: float, hi: float) -> tuple[list[np.ndarray], list[np.ndarray]]:
         """The Gauss factors of the two halves of ``[lo, hi]``."""
@@ -221,13 +227,13 @@ def _adaptive(
             norms = [_top_eig(Z) for Z in _factors()]
         err = [sum(e[i] for _, e in leaves.values()) / norms[i] for i in range(k)]
     norms = [_top_eig(Z) for Z in _factors()]
-    Zs = [_compressed([f[i] for f, _ in leaves.values()], norms[i], sys.n) for i in range(k)]
+    Zs = [_compressed([f[i] for f, _ in leaves.values()], norms[i]) for i in range(k)]
     if max(err) > tol:
         warnings.warn(
             f"quadrature Gramians: relative error estimate {max(err):.3g} > tol={tol:g} after "
             f"{nodes} quadrature nodes ({'rounding floor of the solves' if floor else 'max_nodes'}"
-            "); the factors are accurate only to about that (raise max_nodes, or scale the "
-            "model)",
+            "); the factors are accurate only to about that (raise max_nodes, solver_options"
+            "['max_nodes'] of a Balancer, or scale the model)",
             ConvergenceWarning,
             stacklevel=3,
         )
@@ -289,7 +295,7 @@ def band_gramians(
     ------
     WingromError
         For an infinite band edge (use :func:`axis_gramians`, the Gramians of ``bt``),
-        or a zero ``B`` or ``C``.
+        a zero ``B`` or ``C``, or a ``max_nodes`` below the start panels' 24 per panel.
 
     Warns
     -----
@@ -405,7 +411,9 @@ def axis_gramians(
     X E + E^T X A + F F^T = 0`` (``True``), ``F = rhs[i]``, as for
     :func:`~wingrom.lti.lowrank.lradi`; ``X = (1/2 pi) int (j nu E - A)^{-1} F F^T (j nu
     E - A)^{-H} d nu`` is integrated with ``nu = c tan t`` (see the module docstring).
-    Use it where low-rank ADI stalls (lightly damped structural models).
+    Use it where low-rank ADI stalls (lightly damped structural models). The system must
+    be stable, and that is not checked: an unstable system's integral is finite but is
+    not its Gramian.
 
     Parameters
     ----------
@@ -433,7 +441,8 @@ def axis_gramians(
     Raises
     ------
     WingromError
-        For a zero right-hand side, a singular ``A``, or mismatched ``trans``.
+        For a zero right-hand side, a singular ``A``, mismatched ``trans``, or a
+        ``max_nodes`` below what the start panels take.
 
     Warns
     -----

@@ -157,7 +157,8 @@ class Balancer:
         Tolerances of the low-rank path (:data:`~wingrom.reduction.lowrank.SOLVER_OPTIONS`,
         passed to :func:`~wingrom.reduction.lowrank.lowrank_factors`): ``tol`` (ADI
         relative residual, default ``1e-12``; pyMOR's is ``1e-10``), ``max_iter``,
-        ``band_tol``, ``quad_tol``, ``axis_tol``. An error with the dense path.
+        ``band_tol``, ``quad_tol``, ``axis_tol``, ``max_nodes``. An option that does not
+        apply to the solver and method, or any with the dense path, is an error.
 
     Raises
     ------
@@ -229,7 +230,9 @@ class Balancer:
     ) -> None:
         self.method = registry.method(method, registry.GRAMIAN_METHODS)
         self.solver = choose_solver(sys, solver, self.method)
-        self._solver_options = check_solver_options(solver_options, self.solver)
+        self._solver_options = check_solver_options(
+            solver_options, self.solver, self.method, solver
+        )
         self.lowrank: LowRankInfo | None = None
         if self.solver in ("lowrank", "quadrature"):
             lyapunov = {"auto": "auto", "lowrank": "adi"}.get(solver, "quadrature")

@@ -63,7 +63,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConvergenceError, ConvergenceWarning, MethodError, WingromError
+from ..errors import ConvergenceWarning, MethodError, WingromError
 from ..lti._checks import integer, positive_float
 from ..lti.lowrank import ADIResult, band_factors, lradi
 from ..lti.quadrature import axis_gramians, band_gramians
@@ -76,7 +76,7 @@ LOWRANK_METHODS = ("bt", "mflmr", "flbt")
 #: ``solver="auto"`` takes the low-rank path for sparse systems with more states.
 AUTO_DENSE_MAX = 2000
 #: Tolerances of the low-rank path a ``Balancer`` passes on (``solver_options``).
-SOLVER_OPTIONS = ("tol", "max_iter", "band_tol", "quad_tol", "axis_tol")
+SOLVER_OPTIONS = ("tol", "max_iter", "band_tol", "quad_tol", "axis_tol", "max_nodes")
 #: How the low-rank path solves the two Lyapunov equations (``bt``, ``mflmr``).
 LYAPUNOV = ("auto", "adi", "quadrature")
 
@@ -170,7 +170,21 @@ def choose_solver(sys: Any, solver: str, method: str) -> str:
     return solver
 
 
-def check_solver_options(options: Any, solver: str) -> dict[str, Any]:
+#: Which ``solver_options`` apply: ADI's to ``lowrank`` and ``auto``, ``band_tol`` to
+#: ``mflmr``, ``quad_tol`` to ``flbt``, ``axis_tol`` and ``max_nodes`` to the quadratures.
+_APPLIES = {
+    "tol": lambda solver, method: solver in ("lowrank", "auto") and method != "flbt",
+    "max_iter": lambda solver, method: solver in ("lowrank", "auto") and method != "flbt",
+    "band_tol": lambda solver, method: method == "mflmr",
+    "quad_tol": lambda solver, method: method == "flbt",
+    "axis_tol": lambda solver, method: solver in ("quadrature", "auto") and method != "flbt",
+    "max_nodes": lambda solver, method: method == "flbt" or solver in ("quadrature", "auto"),
+}
+
+
+def check_solver_options(
+    options: Any, solver: str, method: str = "bt", requested: str | None = None
+) -> dict[str, Any]:
     """Validated ``solver_options`` of a ``Balancer`` (a copy; ``{}`` for ``None``).
 
     Parameters
@@ -179,6 +193,11 @@ def check_solver_options(options: Any, solver: str) -> dict[str, Any]:
         Keys from :data:`SOLVER_OPTIONS`.
     solver : str
         The chosen path (``choose_solver``): options are for the low-rank path only.
+    method : str
+        The balanced method (which options apply depends on it).
+    requested : str, optional
+        The ``solver`` argument as given (``"auto"`` may fall back to quadrature, so
+        both ADI's and the quadrature's options apply); ``solver`` when omitted.
 
     Returns
     -------
@@ -188,7 +207,8 @@ def check_solver_options(options: Any, solver: str) -> dict[str, Any]:
     Raises
     ------
     MethodError
-        For an unknown key, or options with the dense path.
+        For an unknown key, an option that does not apply to the solver and method (it
+        would be ignored), or options with the dense path.
     WingromError
         For a value out of range (the message names the key).
 
@@ -210,9 +230,16 @@ def check_solver_options(options: Any, solver: str) -> dict[str, Any]:
         raise MethodError(
             "solver_options: the dense path takes none; drop them or use solver='lowrank'"
         )
+    given = requested or solver
+    idle = sorted(k for k in options if not _APPLIES[k](given, method))
+    if idle:
+        raise MethodError(
+            f"solver_options: {idle} do not apply to method {method!r} with solver "
+            f"{given!r} and would be ignored; drop them"
+        )
     out: dict[str, Any] = {}
     for key, value in options.items():
-        if key == "max_iter":
+        if key in ("max_iter", "max_nodes"):
             out[key] = integer(value, f"solver_options['{key}']", low=1)
         else:
             out[key] = positive_float(value, f"solver_options['{key}']")
@@ -241,6 +268,35 @@ def as_dense_system(sys: Any) -> Any:
     return sys.to_dense() if isinstance(sys, SparseStateSpace) else sys
 
 
+def _stacklevel() -> int:
+    """The ``stacklevel`` that points a warning at the first frame outside wingrom."""
+    import inspect
+
+    package = __name__.split(".")[0]
+    level = 1
+    frame = inspect.currentframe()
+    frame = frame.f_back if frame is not None else None  # the caller of this helper
+    while frame is not None and frame.f_globals.get("__name__", "").startswith(package + "."):
+        frame = frame.f_back
+        level += 1
+    return level
+
+
+def _rewarn(caught: Sequence[warnings.WarningMessage]) -> None:
+    """Emit recorded warnings again, as from this module (so module filters apply)."""
+    registry = globals().setdefault("__warningregistry__", {})
+    for w in caught:
+        warnings.warn_explicit(
+            w.message, w.category, w.filename, w.lineno, module=__name__, registry=registry
+        )
+
+
+#: ADI failures after which ``lyapunov="auto"`` integrates instead: the shifts, not the
+#: system, gave out. A non-finite residual or no progress at all (an unstable system) is
+#: raised as it is.
+_SHIFT_FAILURES = ("no stable projection shift", "singular")
+
+
 def _lyapunov_factors(
     sys: SparseStateSpace,
     rhs: list[np.ndarray],
@@ -249,36 +305,37 @@ def _lyapunov_factors(
     tol: float,
     max_iter: int,
     quad_tol: float,
+    max_nodes: int,
 ) -> tuple[ADIResult, ADIResult, str]:
     """The two Lyapunov factors by ADI, by quadrature, or ADI then quadrature (``auto``)."""
     if lyapunov in ("adi", "auto"):
+        failed = None
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", ConvergenceWarning)
             try:
                 rc, ro = lradi(
                     sys, rhs, [False, True], tol=tol, max_iter=max_iter, compression=False
                 )
-                failed = None
-            except (ConvergenceError, WingromError) as exc:
-                if lyapunov == "adi" or not str(exc).startswith("shifts:"):
-                    raise
-                failed = str(exc)
+            except WingromError as exc:
+                failed = exc
+        shift_failure = failed is not None and any(f in str(failed) for f in _SHIFT_FAILURES)
+        if failed is not None and (lyapunov == "adi" or not shift_failure):
+            _rewarn(caught)
+            raise failed
         stalled = [w for w in caught if issubclass(w.category, ConvergenceWarning)]
         if lyapunov == "adi" or (failed is None and not stalled):
-            for w in caught:
-                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            _rewarn(caught)
             return rc, ro, "adi"
-        for w in caught:  # what made auto switch is said once, with the switch
-            if not issubclass(w.category, ConvergenceWarning):
-                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-        why = failed or str(stalled[0].message)
+        # what made auto switch is said once, with the switch
+        _rewarn([w for w in caught if not issubclass(w.category, ConvergenceWarning)])
+        why = str(failed) if failed is not None else str(stalled[0].message)
         warnings.warn(
-            f"low-rank ADI did not converge ({why.split(';')[0]}); the Gramians are "
-            "integrated by quadrature instead (solver='quadrature')",
+            f"low-rank ADI did not converge ({why.split('; the Gramian')[0]}); the Gramians "
+            "are integrated by quadrature instead (solver='quadrature')",
             ConvergenceWarning,
-            stacklevel=4,
+            stacklevel=_stacklevel(),
         )
-    (rc, ro), _ = axis_gramians(sys, rhs, [False, True], tol=quad_tol)
+    (rc, ro), _ = axis_gramians(sys, rhs, [False, True], tol=quad_tol, max_nodes=max_nodes)
     return rc, ro, "quadrature"
 
 
@@ -302,12 +359,20 @@ def lowrank_factors(
     band_tol: float = 1e-8,
     quad_tol: float = 1e-10,
     axis_tol: float = 1e-6,
+    max_nodes: int | None = None,
 ) -> tuple[GramianFactors, LowRankInfo]:
     """Low-rank Gramian factors of ``sys`` for ``"bt"``, ``"mflmr"`` or ``"flbt"``.
 
     The factors are computed on the states that connect an input to an output
     (:func:`~wingrom.lti.sparse.coupled_part`, an exact cut) and returned with zero
-    rows for the others, so they are those of ``sys``.
+    rows for the others. They are then not the Gramians of ``sys`` (a driven but unseen
+    state's controllability is dropped), but their cross product ``Zo^T E Zc``, hence the
+    HSVs, the balancing projection and the reduced model, are those of ``sys``.
+
+    ``lyapunov="quadrature"`` needs a stable system and does not check it: the integral
+    of an unstable system's resolvent is finite but is not a Gramian. ADI detects
+    instability (a non-finite residual, or no progress), and ``"auto"`` raises that
+    rather than integrate.
 
     Parameters
     ----------
@@ -337,6 +402,9 @@ def lowrank_factors(
         Relative error estimate of each whole-axis quadrature Gramian (on the
         40-section wing ``1e-6`` gives the HSVs above ``1e-6 sigma_1`` to 1.8e-8 of the
         dense ones, ``1e-5`` to 4.9e-7).
+    max_nodes : int, optional
+        Most quadrature nodes (one sparse LU each): 2000 for ``flbt``'s band Gramians,
+        6000 for the whole-axis ones, when omitted.
 
     Returns
     -------
@@ -376,7 +444,9 @@ def lowrank_factors(
         )
     n = full.n
     if method == "flbt":
-        rc, ro, stats = band_gramians(sys, bands, tol=quad_tol)
+        rc, ro, stats = band_gramians(
+            sys, bands, tol=quad_tol, max_nodes=2000 if max_nodes is None else max_nodes
+        )
         rc, ro = _padded(rc, index, n), _padded(ro, index, n)
         factors = GramianFactors(Zc_dense=rc.Z, Zo_dense=ro.Z, E=full.E)
         return factors, LowRankInfo(rc, ro, stats, 0, "quadrature", sys.n)
@@ -395,7 +465,13 @@ def lowrank_factors(
         rhs_c = sys.E_or_identity @ Bh
         rhs_o = np.ascontiguousarray(Ch.T)
     rc, ro, how = _lyapunov_factors(
-        sys, [rhs_c, rhs_o], lyapunov, tol=tol, max_iter=max_iter, quad_tol=axis_tol
+        sys,
+        [rhs_c, rhs_o],
+        lyapunov,
+        tol=tol,
+        max_iter=max_iter,
+        quad_tol=axis_tol,
+        max_nodes=6000 if max_nodes is None else max_nodes,
     )
     rc, ro = _padded(rc, index, n), _padded(ro, index, n)
     factors = GramianFactors(Zc_dense=rc.Z, Zo_dense=ro.Z, L=L, K=K, E=full.E)
