@@ -26,6 +26,7 @@ from . import aero, errors, estimation, lti, metrics, reduction, report, study
 from .aero import gust
 from .errors import (
     BandError,
+    BehindCameraError,
     ConfigError,
     ConvergenceError,
     ConvergenceWarning,
@@ -62,6 +63,7 @@ from .study import StudyConfig, run_study
 __all__ = [
     "Balancer",
     "BandError",
+    "BehindCameraError",
     "ConfigError",
     "ConvergenceError",
     "ConvergenceWarning",

@@ -172,6 +172,17 @@ class EstimationError(WingromError):
     """
 
 
+class BehindCameraError(EstimationError):
+    """A point at or behind the camera's plane: it has no image (a diverged loop, or a
+    camera placed too close).
+
+    Examples
+    --------
+    >>> issubclass(BehindCameraError, EstimationError)
+    True
+    """
+
+
 class ExecutionError(WingromError):
     """A sweep could not finish: its scheduler or a task it depends on was lost.
 

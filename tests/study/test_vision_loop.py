@@ -9,6 +9,7 @@ re-acquired and the loop must ride through the occlusion.
 import numpy as np
 import pytest
 
+import wingrom as wr
 from wingrom.aero import gust
 from wingrom.aero.flutter import flutter
 from wingrom.estimation.camera import default_camera
@@ -116,3 +117,11 @@ def test_at_a_1_m_s_gust_the_perspective_ekf_holds_where_the_linear_camera_diver
     rb = projected_response(plant, ekf, w[:, 0], cam)
     assert rb is not None
     assert np.max(np.abs(rb)) < 1.5 * np.max(np.abs(ideal["root_bending"]))
+
+
+def test_only_a_marker_behind_the_camera_counts_as_diverged(loop):
+    """Any other error of the projected loop is raised, not reported as divergence."""
+    plant, ctrl, cam, w, _ = loop
+    with pytest.raises(wr.WingromError) as info:
+        projected_response(plant, ctrl, np.full(w.size, np.nan), cam)
+    assert not isinstance(info.value, wr.BehindCameraError)

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ShapeError, WingromError
+from ..errors import BehindCameraError, ShapeError, WingromError
 from ..lti._checks import integer, positive_float, real_matrix
 from ..lti.system import StateSpace
 
@@ -171,7 +171,7 @@ class Camera:
         ------
         ShapeError
             For ``P`` not of shape ``(N, 3)``.
-        WingromError
+        BehindCameraError
             When a point is at or behind the camera.
 
         Examples
@@ -185,7 +185,7 @@ class Camera:
             raise ShapeError(f"P: expected shape (N, 3), got {P.shape}")
         Pc = P @ self.R.T + self.t
         if np.any(Pc[:, 2] <= 0):
-            raise WingromError("P: some points are behind the camera; move the camera")
+            raise BehindCameraError("P: some points are behind the camera; move the camera")
         q = Pc @ self.K.T
         return q[:, :2] / q[:, 2:3]
 

@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from ..aero import gust
-from ..errors import ConfigError, WingromError
+from ..errors import BehindCameraError, ConfigError, WingromError
 from ..estimation.camera import Camera, default_camera
 from ..lti import _files
 from ..lti._checks import positive_float
@@ -304,7 +304,7 @@ def projected_response(
 
     try:
         return gust_response(plant, ctrl, w, ["root_bending"], measure=_exact)["root_bending"]
-    except WingromError:
+    except BehindCameraError:  # the loop diverged; any other error is a real one
         return None
 
 
