@@ -102,7 +102,7 @@ def _orth(X: np.ndarray, rtol: float = 1e-12) -> np.ndarray:
     return Q @ U[:, keep]
 
 
-def compress(Z: np.ndarray, rtol: float = 1e-24) -> np.ndarray:
+def compress(Z: np.ndarray, rtol: float = 1e-24, scale: float | None = None) -> np.ndarray:
     """Column compression: ``Z' (n x r)`` with ``Z' Z'^T = Z Z^T`` up to ``rtol ||Z||^2``.
 
     By a QR factorisation and the SVD of its small triangular factor.
@@ -116,6 +116,10 @@ def compress(Z: np.ndarray, rtol: float = 1e-24) -> np.ndarray:
         (default: below ``1e-12``; the HSVs of a badly scaled model, the wing, need the
         Gramians' eigenvalues down to ``1e-24`` relative, far below what a Gramian
         itself resolves, because ``Zo^T Zc`` pairs small with large directions).
+    scale : float, optional
+        ``||X||_2`` of a whole Gramian this factor is a part of: the cut is then
+        ``sqrt(rtol scale)`` instead of relative to ``Z``'s own largest singular value
+        (the quadrature's panels, each compressed against the whole Gramian).
 
     Returns
     -------
@@ -133,7 +137,8 @@ def compress(Z: np.ndarray, rtol: float = 1e-24) -> np.ndarray:
         return Z
     Q, R = sla.qr(Z, mode="economic", check_finite=False)
     U, s, _ = np.linalg.svd(R)
-    keep = s > np.sqrt(rtol) * s[0] if s[0] > 0 else np.zeros(s.size, bool)
+    top = s[0] if scale is None else np.sqrt(scale)
+    keep = s > np.sqrt(rtol) * top if top > 0 else np.zeros(s.size, bool)
     return Q @ (U[:, keep] * s[keep])
 
 

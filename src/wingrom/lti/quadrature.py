@@ -46,12 +46,11 @@ import warnings
 from collections.abc import Sequence
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse.linalg as spla
 
 from ..errors import ConvergenceWarning, WingromError
 from ._checks import integer, positive_float
-from .lowrank import ADIResult
+from .lowrank import ADIResult, compress
 from .sparse import SparseStateSpace, sparse_lu
 
 Band = tuple[float, float]
@@ -129,22 +128,13 @@ def _compressed(parts: Sequence[np.ndarray], scale: float) -> np.ndarray:
     """``Z`` with ``Z Z^T = sum P P^T`` up to ``1e-24 scale`` (``scale = ||sum P P^T||_2``).
 
     Each panel's factor is compressed on its own (its nodes' resolvents are nearly
-    parallel): singular values of ``P`` below ``1e-12 sqrt(scale)`` are dropped, the cut
-    of :func:`~wingrom.lti.lowrank.compress` taken relative to the whole Gramian, which
-    keeps what the HSVs of a badly scaled model need. The stack is not compressed again
-    (a QR of ``n x k`` with ``k`` in the thousands; the balancing's sketched SVD of
-    ``Zo^T E Zc`` does that rank reduction for less), and nothing ``n x n`` is formed.
+    parallel) by :func:`~wingrom.lti.lowrank.compress` against the whole Gramian:
+    singular values of ``P`` below ``1e-12 sqrt(scale)`` are dropped, which keeps what the
+    HSVs of a badly scaled model need. The stack is not compressed again (a QR of ``n x
+    k`` with ``k`` in the thousands; the balancing's sketched SVD of ``Zo^T E Zc`` does
+    that rank reduction for less), and nothing ``n x n`` is formed.
     """
-    cut = _CUT * np.sqrt(scale)
-    out = []
-    for P in parts:
-        if P.shape[1] == 0:
-            continue
-        Q, R = sla.qr(P, mode="economic", check_finite=False)
-        U, s, _ = np.linalg.svd(R)
-        keep = s > cut
-        out.append(Q @ (U[:, keep] * s[keep]))
-    return np.hstack(out) if out else np.zeros((parts[0].shape[0] if parts else 0, 0))
+    return np.hstack([compress(P, _CUT**2, scale=scale) for P in parts])
 
 
 def _adaptive(
@@ -226,7 +216,6 @@ def _adaptive(
         if len(leaves) % 16 == 0:
             norms = [_top_eig(Z) for Z in _factors()]
         err = [sum(e[i] for _, e in leaves.values()) / norms[i] for i in range(k)]
-    norms = [_top_eig(Z) for Z in _factors()]
     Zs = [_compressed([f[i] for f, _ in leaves.values()], norms[i]) for i in range(k)]
     if max(err) > tol:
         warnings.warn(

@@ -305,7 +305,7 @@ def _lyapunov_factors(
     tol: float,
     max_iter: int,
     quad_tol: float,
-    max_nodes: int,
+    max_nodes: int | None,
 ) -> tuple[ADIResult, ADIResult, str]:
     """The two Lyapunov factors by ADI, by quadrature, or ADI then quadrature (``auto``)."""
     if lyapunov in ("adi", "auto"):
@@ -335,7 +335,8 @@ def _lyapunov_factors(
             ConvergenceWarning,
             stacklevel=_stacklevel(),
         )
-    (rc, ro), _ = axis_gramians(sys, rhs, [False, True], tol=quad_tol, max_nodes=max_nodes)
+    nodes = {} if max_nodes is None else {"max_nodes": max_nodes}
+    (rc, ro), _ = axis_gramians(sys, rhs, [False, True], tol=quad_tol, **nodes)
     return rc, ro, "quadrature"
 
 
@@ -403,8 +404,9 @@ def lowrank_factors(
         40-section wing ``1e-6`` gives the HSVs above ``1e-6 sigma_1`` to 1.8e-8 of the
         dense ones, ``1e-5`` to 4.9e-7).
     max_nodes : int, optional
-        Most quadrature nodes (one sparse LU each): 2000 for ``flbt``'s band Gramians,
-        6000 for the whole-axis ones, when omitted.
+        Most quadrature nodes (one sparse LU each); when omitted, the defaults of
+        :func:`~wingrom.lti.quadrature.band_gramians` and
+        :func:`~wingrom.lti.quadrature.axis_gramians`.
 
     Returns
     -------
@@ -445,7 +447,7 @@ def lowrank_factors(
     n = full.n
     if method == "flbt":
         rc, ro, stats = band_gramians(
-            sys, bands, tol=quad_tol, max_nodes=2000 if max_nodes is None else max_nodes
+            sys, bands, tol=quad_tol, **({} if max_nodes is None else {"max_nodes": max_nodes})
         )
         rc, ro = _padded(rc, index, n), _padded(ro, index, n)
         factors = GramianFactors(Zc_dense=rc.Z, Zo_dense=ro.Z, E=full.E)
@@ -471,7 +473,7 @@ def lowrank_factors(
         tol=tol,
         max_iter=max_iter,
         quad_tol=axis_tol,
-        max_nodes=6000 if max_nodes is None else max_nodes,
+        max_nodes=max_nodes,
     )
     rc, ro = _padded(rc, index, n), _padded(ro, index, n)
     factors = GramianFactors(Zc_dense=rc.Z, Zo_dense=ro.Z, L=L, K=K, E=full.E)
