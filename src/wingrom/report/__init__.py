@@ -2,7 +2,7 @@
 
 * :mod:`~wingrom.report.figures`: colours, pyplot-free figures, atomic PNG/SVG saving;
 * :mod:`~wingrom.report.study_figures`: the paper's figure set;
-* :mod:`~wingrom.report.paper`: the paper's claims as data;
+* :mod:`~wingrom.report.paper`: the paper's claims as data and their verdict rules;
 * :mod:`~wingrom.report.tables`: the report's tables and notes;
 * :mod:`~wingrom.report.estimation`: figures and sentences of ``wingrom estimate``;
 * :mod:`~wingrom.report.flutter`: the V-g / V-f figure;
@@ -11,8 +11,8 @@
 Examples
 --------
 >>> from wingrom.report import CLAIMS
->>> len(CLAIMS)
-10
+>>> sorted({c.kind for c in CLAIMS})
+['comparison', 'order', 'percentage']
 """
 
 from .estimation import estimation_figures, summary_lines, write_estimation_report

@@ -17,6 +17,7 @@ from pathlib import Path
 from ..files import write_text
 from ..study.results import MODEL_LABEL, StudyResult
 from .estimation import summary_lines
+from .paper import RULES, paper_table, psd_table
 from .study_figures import (
     fig_acf,
     fig_band_errors,
@@ -27,7 +28,7 @@ from .study_figures import (
     fig_sparsity,
     fig_time,
 )
-from .tables import _stability_statement, explanations, notes, paper_table, summary_table
+from .tables import _stability_statement, explanations, notes, summary_table
 
 
 # --------------------------------------------------------------------- output
@@ -71,6 +72,7 @@ table{border-collapse:collapse;font-size:.85em;margin:1em 0}
 td,th{border:1px solid #ccc;padding:.25em .5em;text-align:left}th{background:#f3f3f3}
 figure{margin:1.5em 0}img{max-width:100%;border:1px solid #eee}
 figcaption{font-size:.85em;color:#555}.small{font-size:.85em;color:#555}
+.claims{overflow-x:auto}.claims table{font-size:.75em}.claims td{white-space:nowrap}
 """
 
 
@@ -147,7 +149,7 @@ def write_report(result: StudyResult) -> dict[str, Path]:
             "est_flutter": "Identified damping and flutter margin approaching flutter",
         }
         est_figs = [(c, out / f"{k}.png") for k, c in caps.items() if (out / f"{k}.png").is_file()]
-    summary, paper = summary_table(result), paper_table(result)
+    summary, paper, psd = summary_table(result), paper_table(result), psd_table(result)
     stab = _stability_statement(result)
     orders = "1..n-1" if cfg.orders == "all" else f"{min(cfg.orders)}..{max(cfg.orders)}"
     setup = (
@@ -177,7 +179,13 @@ def write_report(result: StudyResult) -> dict[str, Path]:
         "",
         "## The paper's numbers beside ours",
         "",
+        *[f"- {x}" for x in RULES],
+        "",
         md_table(paper),
+        "",
+        "In-band and above-band errors of the orders the paper's PSD figures name:",
+        "",
+        md_table(psd),
         "",
         "## Lowest order per method",
         "",
@@ -213,8 +221,13 @@ def write_report(result: StudyResult) -> dict[str, Path]:
         "<h2>How to read the tables</h2><ul>",
         *[f"<li>{html.escape(x)}</li>" for x in how],
         "</ul>",
-        "<h2>The paper's numbers beside ours</h2>",
+        "<h2>The paper's numbers beside ours</h2><ul>",
+        *[f"<li>{html.escape(x)}</li>" for x in RULES],
+        "</ul><div class='claims'>",
         _html_table(paper),
+        "</div>",
+        "<p>In-band and above-band errors of the orders the paper's PSD figures name:</p>",
+        _html_table(psd),
         "<h2>Lowest order per method</h2>",
         _html_table(summary),
         "<h2>Notes</h2><ul>",

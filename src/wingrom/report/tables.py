@@ -1,63 +1,15 @@
 """The report's tables, computed from the study's rows (never typed in).
 
-The paper's claims are data (:data:`~wingrom.report.paper.CLAIMS`); each is checked
-against the rows of the method that the paper's source defines (``mflmr``) and of
-the paper's literal reading (``mflmr-paper``).
+The paper's claims and their verdicts are in :mod:`wingrom.report.paper`; this module
+holds the per-method summary, the notes and the helpers both read the rows with.
 """
 
 from __future__ import annotations
 
-import math
-from typing import Any
-
-import numpy as np
-
 from ..reduction import registry
 from ..study.results import StudyResult, rate_key
-from .paper import ACF_POINTS, CLAIMS, PAPER_METHODS
+from .paper import LJUNG_LEVEL, _lowest
 from .study_figures import _combos
-
-
-def _lowest(rows: list[dict[str, Any]], method: str, elim: str, key: str, thr: float) -> Any:
-    """Lowest order from which every computed order up to the largest meets ``thr``.
-
-    The paper's reading ("achieved up to 4 states remaining"): orders that were not
-    computed (above the numerically minimal order) are skipped, an unstable or failing
-    order breaks the run.
-    """
-    sel = sorted(
-        (r for r in rows if r["method"] == method and r["elimination"] == elim),
-        key=lambda r: -r["order"],
-    )
-    best = None
-    for r in sel:
-        if r["stable"] not in (True, False):
-            continue
-        if not (r["stable"] and r.get(key, math.nan) >= thr):
-            break
-        best = r["order"]
-    return best
-
-
-#: Significance level of the Ljung-Box test: the error counts as white when p >= this.
-LJUNG_LEVEL = 0.05
-
-
-def _whiteness(rows: list[dict[str, Any]], method: str, elim: str, order: int, lags: int) -> str:
-    """The whiteness verdict of one model, from the 25-lag share and the Ljung-Box p."""
-    w = _value(rows, method, elim, order, "acf_within_l")
-    p = _value(rows, method, elim, order, "ljung_p")
-    if not (np.isfinite(w) and np.isfinite(p)):
-        return ""
-    word = "white" if p >= LJUNG_LEVEL else "not white"
-    return f"{word} (first {lags} lags: {100 * w:.0f} % within, Ljung-Box p = {p:.2g})"
-
-
-def _value(rows: list[dict[str, Any]], method: str, elim: str, order: int, key: str) -> float:
-    for r in rows:
-        if r["method"] == method and r["elimination"] == elim and r["order"] == order:
-            return r.get(key, math.nan)
-    return math.nan
 
 
 def summary_table(result: StudyResult) -> list[list[str]]:
@@ -120,122 +72,6 @@ def summary_table(result: StudyResult) -> list[list[str]]:
     return table
 
 
-def paper_table(result: StudyResult) -> list[list[str]]:
-    """The paper's numbers beside ours, for ``mflmr`` (source) and ``mflmr-paper`` (literal).
-
-    Each claim of :data:`~wingrom.report.paper.CLAIMS` is evaluated on the study's rows at
-    every rate, with a verdict at the paper's rate for the first method present.
-
-    Parameters
-    ----------
-    result : StudyResult
-        From :func:`wingrom.study.run_study`.
-
-    Returns
-    -------
-    list of list of str
-        A header row, then one row per claim and model.
-
-    References
-    ----------
-    The paper's Sec. IV.B (the claims) and eqs 6, 22-24 (the metrics).
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
-    >>> table = paper_table(result)
-    >>> table[0]
-    ['model', 'claim', 'paper', 'mflmr @100 Hz', 'reproduced (mflmr @100 Hz)']
-
-    >>> tmp.cleanup()
-    """
-    cfg = result.config
-    rates = [cfg.rate_hz, *cfg.extra_rates_hz]
-    methods = [m for m in PAPER_METHODS if m in cfg.methods]
-    head = ["model", "claim", "paper"]
-    for meth in methods:
-        for rate in rates:
-            head.append(f"{meth} @{rate:g} Hz")
-    head.append(f"reproduced ({methods[0]} @{cfg.rate_hz:g} Hz)" if methods else "reproduced")
-    table = [head]
-
-    def _key(base: str, rate: float) -> str:
-        return base if rate == cfg.rate_hz else f"{base}_{rate_key(rate)}"
-
-    for m in result.models:
-        rows = m.rows
-        for c in (c for c in CLAIMS if c.model == m.damping):
-            paper = c.value
-            line = [m.damping, c.text, f"{paper:g}{c.unit}"]
-            verdict = ""
-            elims = c.eliminations or tuple(cfg.eliminations)
-            for meth in methods:
-                for rate in rates:
-                    first = meth == methods[0] and rate == cfg.rate_hz
-                    if c.metric == "lowest_order":
-                        lows = [
-                            _lowest(rows, meth, e, _key("r2", rate), c.threshold) for e in elims
-                        ]
-                        cell = " / ".join(str(x or "–") for x in lows)
-                        if first:
-                            verdict = _order_verdict(lows, paper)
-                    else:
-                        v = _value(rows, meth, elims[0], c.order, _key("acf_within", rate))
-                        cell = "–" if not np.isfinite(v) else f"{100 * v:.2f} %"
-                        if first:
-                            verdict = (
-                                "not computed"
-                                if not np.isfinite(v)
-                                else f"yes (within {ACF_POINTS:g} points)"
-                                if abs(100 * v - paper) <= ACF_POINTS
-                                else f"no ({100 * v - paper:+.1f} points)"
-                            )
-                            white = _whiteness(rows, meth, elims[0], c.order, cfg.acf_max_lag)
-                            verdict += f"; error {white}" if white else ""
-                    line.append(cell)
-            line.append(verdict)
-            table.append(line)
-        # the paper's qualitative claim: SPA's error is whiter than truncation's. The cells
-        # show the paper's measure; the verdict rests on the Ljung-Box statistic (smaller Q
-        # is whiter), which the all-lags share cannot be trusted for
-        for r in (10, 20):
-            line = [m.damping, f"acf within: SPA above truncation at {r} states", "yes"]
-            verdict = ""
-            for meth in methods:
-                for rate in rates:
-                    a = _value(rows, meth, "spa", r, _key("acf_within", rate))
-                    b = _value(rows, meth, "truncate", r, _key("acf_within", rate))
-                    ok = np.isfinite(a) and np.isfinite(b)
-                    cell = f"{'yes' if a > b else 'no'} ({100 * (a - b):+.1f})" if ok else "–"
-                    line.append(cell)
-                    if meth == methods[0] and rate == cfg.rate_hz:
-                        qs = _value(rows, meth, "spa", r, "ljung_q")
-                        qt = _value(rows, meth, "truncate", r, "ljung_q")
-                        if np.isfinite(qs) and np.isfinite(qt):
-                            verdict = (
-                                f"{'yes' if qs < qt else 'no'} by Ljung-Box "
-                                f"(Q {qs:.3g} SPA vs {qt:.3g} truncation)"
-                            )
-                        else:
-                            verdict = cell.split(" ")[0]
-            line.append(verdict)
-            table.append(line)
-    return table
-
-
-def _order_verdict(lows: list[Any], paper: int) -> str:
-    """An order claim holds when our lowest order is at most the paper's."""
-    if any(x is None for x in lows):
-        return "no (threshold not reached)"
-    worst = max(lows)
-    return "yes" if worst <= paper else f"no (needs {worst})"
-
-
 def _stability_statement(result: StudyResult) -> str:
     parts = []
     methods = result.config.methods
@@ -285,10 +121,7 @@ def explanations(result: StudyResult) -> list[str]:
         "the threshold: an order that is unstable or misses the threshold ends the run, so "
         "a single lucky order does not count. Orders that were not computed (above the "
         "numerically minimal order) are skipped.",
-        "“yes” in the last column: for an order claim, our lowest order is at most the "
-        f"paper's; for an acf claim, our share is within {ACF_POINTS:g} percentage points "
-        "of the paper's. The verdict is for the first method and rate of the table; the "
-        "other columns are shown for comparison.",
+        "The verdicts of the paper's table follow one rule per kind of claim, stated above it.",
         "acf (the paper's eqs 22-24) is the share of ALL lags 1..N-1 inside ±1.96/√N. It "
         "passes useless models (the sum behind a large lag has few terms and shrinks to "
         "zero), so the report's whiteness verdicts rest instead on the first "
