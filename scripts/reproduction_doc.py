@@ -159,8 +159,8 @@ def _why(res: StudyResult) -> list[str]:
         f"low modes: of its {modes[0][2]} oscillatory pole pairs (Model 1), {modes[0][0]} lie "
         f"below {nyq:g} Hz and {modes[0][1]} below {band:g} Hz (Model 2: {modes[1][0]} and "
         f"{modes[1][1]}), so even Moore's balanced truncation reaches R² ≥ 0.995 from "
-        f"{bt[0]} (Model 1) and {bt[1]} (Model 2) states, where the paper's needed 157. "
-        "Every order claim that comes out “easier here” starts from this."
+        f"{bt[0]} (Model 1) and {bt[1]} (Model 2) states, where the paper's needed 157: "
+        "orders are comparable in kind, not digit for digit."
     )
 
     s1, s2 = (m.hsv.get("bt") for m in (m1, m2))
