@@ -7,7 +7,10 @@ rendered once; then, in the same process and one thread (BLAS and OpenCV):
 * ``decode`` - every frame of every video read and converted to grey, nothing else (the
   floor for a compressed file);
 * ``campaign`` - ``wingrom campaign`` on the runs (scheduler ``none``): decode, track,
-  identify (SSI and two-step), then the three flutter predictions;
+  identify (SSI and two-step), then the three flutter predictions; each video is decoded
+  in a reader thread beside the tracking (:func:`wingrom.vision.video.read_ahead`), so
+  the campaign may use a second core while it decodes (``decode_thread`` in the JSON);
+  ``*_cpu_seconds`` are the process's CPU time, both threads counted;
 * ``track_identify`` - the tracking (no decoding) plus identification time per run, from
   the campaign's own timings.
 
@@ -75,13 +78,13 @@ def _main() -> None:
         fr = [0.45, 0.555, 0.66, 0.765, 0.87]
         wing, cam, runs, truth = build(d / "data", a.duration, 200.0, fr, 1.06, 0.97)
         videos = sorted((d / "data").glob("*.avi"))
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         frames = 0
         for v in videos:
             for _ in open_frames(v):
                 frames += 1
-        t_decode = time.perf_counter() - t0
-        t0 = time.perf_counter()
+        t_decode, c_decode = time.perf_counter() - t0, time.process_time() - c0
+        t0, c0 = time.perf_counter(), time.process_time()
         code = wingrom(
             [
                 "campaign",
@@ -97,7 +100,7 @@ def _main() -> None:
                 "--quiet",
             ]
         )
-        t_campaign = time.perf_counter() - t0
+        t_campaign, c_campaign = time.perf_counter() - t0, time.process_time() - c0
         assert code == 0
         per = []
         for r in sorted((d / "out" / "runs").iterdir()):
@@ -112,6 +115,10 @@ def _main() -> None:
         "campaign_seconds": t_campaign,
         "campaign_fps": frames / t_campaign,
         "campaign_over_decode": t_campaign / t_decode,
+        "decode_thread": True,
+        "decode_cpu_seconds": c_decode,
+        "campaign_cpu_seconds": c_campaign,
+        "load_average": os.getloadavg()[0],
         "flutter_speed": doc["flutter"]["speed"],
         "true_flutter_speed": truth["flutter_speed"],
         "comparison": compare(doc, truth),

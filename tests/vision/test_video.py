@@ -326,3 +326,55 @@ def test_annotation_and_video_arguments_are_checked(tmp_path, clip):
     assert not (tmp_path / "a.avi").exists()
     with pytest.raises(FileFormatError, match="--video: expected a file or folder path"):
         open_frames(None)
+
+
+def test_read_ahead_gives_the_decoded_frames_in_order_from_a_thread(tmp_path, clip):
+    import threading
+
+    from wingrom.vision.video import read_ahead
+
+    frames, _ = clip
+    path = tmp_path / "v.avi"
+    w = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 50.0, frames.shape[:0:-1])
+    for f in np.concatenate([frames] * 3):
+        w.write(cv2.cvtColor(f, cv2.COLOR_GRAY2BGR))
+    w.release()
+    direct = list(open_frames(path))
+    for chunk in (1, 4, 100):
+        ahead = list(read_ahead(open_frames(path), chunk=chunk, depth=1))
+        assert len(ahead) == len(direct) == 18
+        assert all(np.array_equal(a, b) for a, b in zip(ahead, direct, strict=True))
+    # stopping early stops the reader and closes the source it reads
+    closed = []
+
+    def endless():
+        try:
+            while True:
+                yield frames[0]
+        finally:
+            closed.append(True)
+
+    it = read_ahead(endless(), chunk=2)
+    assert np.array_equal(next(it), frames[0])
+    it.close()
+    assert closed == [True]
+    assert not any(t.name == "wingrom-read-ahead" for t in threading.enumerate())
+
+
+def test_read_ahead_raises_the_readers_error_after_the_frames_before_it(clip):
+    from wingrom.vision.video import read_ahead
+
+    frames, _ = clip
+
+    def broken():
+        yield frames[0]
+        yield frames[1]
+        raise ShapeError("frame 2: size differs from the first frame's")
+
+    got = []
+    with pytest.raises(ShapeError, match="frame 2"):
+        for f in read_ahead(broken(), chunk=8):
+            got.append(f)
+    assert len(got) == 2
+    with pytest.raises(WingromError, match="chunk"):
+        read_ahead(iter(frames), chunk=0)

@@ -1,7 +1,8 @@
 """``wingrom campaign``: runs at rising airspeed -> identified modes -> predicted flutter speed.
 
 Each run of ``runs.csv`` (``run,airspeed,rho,video,init``; paths relative to the file) is
-one task on the executor (:mod:`wingrom.study.executor`): decode and track its video
+one task on the executor (:mod:`wingrom.study.executor`): decode its video in a reader
+thread (:func:`wingrom.vision.video.read_ahead`) while the frames are tracked
 (:func:`wingrom.vision.track`), then identify its modes
 (:func:`wingrom.experiments.identify.identify_tracks`). Finished runs are kept in the
 ledger of the output folder, so an interrupted campaign resumed with ``--resume`` does
@@ -176,7 +177,14 @@ def run_point(run: Run, wing_path: str, camera_path: str, out: str) -> dict[str,
     """
     import cv2
 
-    from ..vision import RandomWalkPredictor, make_tracker, open_frames, read_init, track
+    from ..vision import (
+        RandomWalkPredictor,
+        make_tracker,
+        open_frames,
+        read_ahead,
+        read_init,
+        track,
+    )
     from ..vision.video import write_tracks
 
     cv2.setNumThreads(1)
@@ -196,7 +204,7 @@ def run_point(run: Run, wing_path: str, camera_path: str, out: str) -> dict[str,
             f"run {run.run}: the video has no frame rate and the camera file none"
         )
     t0 = time.perf_counter()
-    res = track(src, make_tracker("centroid"), RandomWalkPredictor(init), init)
+    res = track(read_ahead(src), make_tracker("centroid"), RandomWalkPredictor(init), init)
     t_track = time.perf_counter() - t0
     status = np.array(["ok", "gated", "lost"])[res.status]
     tracks = Tracks(names, res.ok_positions(), status)

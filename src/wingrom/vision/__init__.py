@@ -43,7 +43,15 @@ from .trackers import (
     unregister_tracker,
     window_centroids,
 )
-from .video import open_frames, read_init, tracks_csv, write_annotated, write_preview, write_tracks
+from .video import (
+    open_frames,
+    read_ahead,
+    read_init,
+    tracks_csv,
+    write_annotated,
+    write_preview,
+    write_tracks,
+)
 
 __all__ = [
     "MIN_WINDOW_PX",
@@ -63,6 +71,7 @@ __all__ = [
     "gate_threshold",
     "make_tracker",
     "open_frames",
+    "read_ahead",
     "read_init",
     "register_tracker",
     "render_clip",

@@ -13,6 +13,8 @@
   recording's depth (the header's effective bit depth; for 16-bit images the smallest
   of 10, 12, 14, 16 bits that holds the first frame, or ``bits=`` given), rounded, never
   truncated: a sample above that full scale is an error naming the file and frame.
+* :func:`read_ahead` decodes frames in a reader thread ahead of their consumer (OpenCV
+  decodes and converts without holding the GIL, so the decoding overlaps the tracking).
 * :func:`read_init` reads ``INIT.csv`` (``marker,u,v``: pixel positions in frame 0).
 * :func:`write_tracks` writes ``tracks.csv`` (``frame,marker,u,v,status``; ``u, v``
   empty when lost).
@@ -28,10 +30,12 @@ from __future__ import annotations
 import csv
 import io
 import os
+import queue
 import re
 import tempfile
+import threading
 import warnings
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -331,6 +335,102 @@ def open_frames(path: str | Path, *, bits: int | None = None) -> FrameSource:
         cap.release()
     depth = _depth(f0, bits, str(p))
     return FrameSource(p, max(n, 1), f0.shape[:2], rate, (), depth)
+
+
+def read_ahead(
+    frames: Iterable[np.ndarray], *, chunk: int = 32, depth: int = 2
+) -> Iterator[np.ndarray]:
+    """The frames of ``frames``, produced by a reader thread up to ``chunk * depth`` ahead.
+
+    The thread iterates ``frames`` (e.g. a :class:`FrameSource`, which decodes) and hands
+    over lists of ``chunk`` frames through a queue of ``depth`` lists: OpenCV decodes and
+    converts without holding the GIL, so the decoding runs beside the consumer, and
+    handing over lists rather than single frames keeps the two threads from contending
+    for the GIL at every frame. An error raised while reading is raised by this iterator
+    at the frame where it happened; stopping early (``close``, ``break``) stops the
+    thread and closes ``frames``.
+
+    Parameters
+    ----------
+    frames : iterable of ndarray
+        The frames (their order is kept).
+    chunk : int
+        Frames per hand-over, at least 1.
+    depth : int
+        Hand-overs queued at most, at least 1 (memory: about ``(depth + 2) * chunk``
+        frames).
+
+    Returns
+    -------
+    iterator of ndarray
+        The frames of ``frames`` in order (the thread starts at the first ``next``).
+
+    Raises
+    ------
+    WingromError
+        For a ``chunk`` or ``depth`` below 1.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> frames = (np.full((2, 2), k, np.uint8) for k in range(5))
+    >>> [int(f[0, 0]) for f in read_ahead(frames, chunk=2)]
+    [0, 1, 2, 3, 4]
+    """
+    chunk = integer(chunk, "chunk", low=1)
+    depth = integer(depth, "depth", low=1)
+    return _read_ahead(iter(frames), chunk, depth)
+
+
+_END = object()
+
+
+def _read_ahead(it: Iterator[np.ndarray], chunk: int, depth: int) -> Iterator[np.ndarray]:
+    q: queue.Queue = queue.Queue(depth)
+    stop = threading.Event()
+
+    def _put(item: Any) -> bool:
+        while not stop.is_set():
+            try:
+                q.put(item, timeout=0.1)
+                return True
+            except queue.Full:
+                continue
+        return False
+
+    def _work() -> None:
+        batch: list[np.ndarray] = []
+        try:
+            for f in it:
+                batch.append(f)
+                if len(batch) == chunk:
+                    if not _put(batch):
+                        return
+                    batch = []
+            if batch and not _put(batch):
+                return
+            _put(_END)
+        except BaseException as exc:  # handed to the consumer, raised there
+            _put([batch, exc])
+        finally:
+            close = getattr(it, "close", None)
+            if close is not None:
+                close()
+
+    th = threading.Thread(target=_work, name="wingrom-read-ahead", daemon=True)
+    th.start()
+    try:
+        while True:
+            item = q.get()
+            if item is _END:
+                return
+            if item and isinstance(item[-1], BaseException):
+                yield from item[0]
+                raise item[-1]
+            yield from item
+    finally:
+        stop.set()
+        th.join()
 
 
 def read_init(
@@ -708,6 +808,7 @@ __all__ = [
     "FrameSource",
     "annotate",
     "open_frames",
+    "read_ahead",
     "read_init",
     "tracks_csv",
     "write_annotated",
