@@ -420,6 +420,7 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
                 scheduler=args.scheduler,
                 resume=args.resume,
                 progress=not args.quiet,
+                tracking=args.tracking,
             )
             write_campaign(res, out)
             ledger.finish(out)
@@ -883,6 +884,12 @@ def parser() -> argparse.ArgumentParser:
         "--scheduler", default="local", metavar="none|local|tcp://HOST:PORT", help="as for study"
     )
     c.add_argument("--resume", action="store_true", help="keep the finished runs in --out")
+    c.add_argument(
+        "--tracking",
+        choices=("model", "free"),
+        default="model",
+        help="search windows at the wing model's prediction (default) or model-free",
+    )
     c.add_argument("--quiet", action="store_true")
     c.add_argument("--force", action="store_true", help=FORCE_HELP)
     c.set_defaults(func=_cmd_campaign)

@@ -64,6 +64,9 @@ def test_campaign_writes_the_schema_and_resumes(campaign, tmp_path):
     # the model is the truth here: its flutter speed is the sweep's
     assert abs(doc["model_flutter_speed"] / campaign[4] - 1) < 1e-3
     assert (out / "report.html").is_file() and (out / "report.md").is_file()
+    # the default: the wing model's prediction placed the search windows
+    run0 = json.loads((out / "runs" / "r0" / "identify.json").read_text())
+    assert run0["tracking_predictor"] == "model"
     assert not (out / ".wingrom-run").exists()
     # a finished run is not redone: the recorded numbers are reused on resume
     from wingrom.experiments.campaign import settings_text
@@ -146,3 +149,64 @@ def test_model_updating_recovers_known_factors_and_flutter_speed(tmp_path):
     assert abs(res["speed"] / v_true - 1) < 0.01
     assert res["interval"][0] <= v_true <= res["interval"][1]
     assert abs(v_file / v_true - 1) > 0.02  # the file's model alone is off
+
+
+def _occluded_run(tmp_path, dist):
+    """A 1.5 s run through a lens with distortion; the tip's leading-edge marker hidden 0.1 s."""
+    import dataclasses
+
+    from wingrom.vision.render import Appearance, Occluder, Renderer
+
+    wf = load_wing(syn.write_files(tmp_path, np.zeros(5), RATE)[0])
+    vf = flutter(wf.wing, speeds=np.linspace(2, 100, 300), zeta=wf.zeta).speed
+    V = 0.8 * vf
+    disp = syn.simulate_markers(wf, V, 1.225, 1.5, RATE, seed=3)
+    cam = dataclasses.replace(syn.camera(rate=RATE), dist=np.asarray(dist, float))
+    tip = wf.names.index("le3")
+    first = Renderer(cam, wf.base(), disp[:1], Appearance(radius_m=0.008), seed=1).truth[0]
+    u, v = first[tip]
+    occ = Occluder(0.5, 20 / RATE, (u - 10, v - 18, u + 10, v + 22), level=40.0)
+    look = Appearance(radius_m=0.008, noise=1.5, occluders=(occ,))
+    r = Renderer(cam, wf.base(), disp, look, seed=2)
+    return wf, cam, V, r, tip
+
+
+def test_model_aided_tracking_follows_a_hidden_marker_through_the_distorted_lens(tmp_path):
+    """The wing model's prediction places the windows: the renderer's truth is the reference."""
+    from wingrom import estimation as est
+    from wingrom.experiments.campaign import model_predictor
+    from wingrom.vision import RandomWalkPredictor, make_tracker, track
+
+    wf, cam, V, r, tip = _occluded_run(tmp_path, [-0.15, 0.02, 0.0, 0.0, 0.0])
+    truth, visible = r.truth, r.visible
+    hidden = np.flatnonzero(~visible[:, tip])
+    assert hidden.size >= 18 and visible[:, [i for i in range(truth.shape[1]) if i != tip]].all()
+    k_back = hidden[-1] + 1
+    # what the campaign does: the pose from the INIT pixels, the model through that camera
+    unposed = est.Camera(cam.K, np.eye(3), np.zeros(3), cam.width, cam.height, RATE, cam.dist)
+    posed, _ = est.pose_from_markers(unposed, wf.base(), truth[0])
+    pred = model_predictor(wf, posed, wf.names, V, 1.225)
+    res = track(r.frames(), make_tracker("centroid"), pred, truth[0])
+    st = res.status
+    assert (st[hidden, tip] == 2).all()  # hidden: lost, never guessed
+    assert (st[k_back + 2 :, tip] == 0).all()  # back within 2 frames of reappearing
+    ok = st == 0
+    err = np.linalg.norm(res.positions - truth[: st.shape[0]], axis=2)
+    assert err[ok].max() < 0.5  # every ok sample on its own marker (no swap)
+    # the model carried the hidden marker: its windows stayed on it
+    model_miss = np.linalg.norm(res.predicted[hidden, tip] - truth[hidden, tip], axis=1)
+    motion = np.linalg.norm(truth[hidden, tip] - truth[hidden[0] - 1, tip], axis=1)
+    assert model_miss.max() < 3.0 and model_miss.max() < 0.5 * motion.max()
+    # the model-free random walk stays where the marker was lost
+    free = track(r.frames(), make_tracker("centroid"), RandomWalkPredictor(truth[0]), truth[0])
+    free_miss = np.linalg.norm(free.predicted[hidden, tip] - truth[hidden, tip], axis=1)
+    assert free_miss.max() > 2 * model_miss.max()
+
+
+def test_a_campaign_resumes_only_with_the_same_tracking(campaign):
+    from wingrom.experiments.campaign import settings_text
+
+    _, wing, cam, runs, *_ = campaign
+    model = settings_text(runs, wing, cam)
+    assert settings_text(runs, wing, cam, "model") == model
+    assert settings_text(runs, wing, cam, "free") != model

@@ -53,6 +53,11 @@ from .identify import identify_tracks, write_data
 from .inputs import CameraFile, Tracks, WingFile, check_markers, load_camera, load_wing
 
 HEADLINE = "model_updated"
+#: Where the tracker searches each marker in a campaign's frames: ``"model"`` - at the
+#: one-step prediction of the wing file's reduced model seen through the calibrated
+#: camera (:func:`model_predictor`; it follows a hidden marker from the ones in view),
+#: ``"free"`` - at the model-free random walk's (searching lost markers by detection).
+TRACKING = ("model", "free")
 
 
 @dataclass(frozen=True)
@@ -147,7 +152,84 @@ def read_runs(path: str | Path, *, need_files: bool = True) -> list[Run]:
     return runs
 
 
-def run_point(run: Run, wing_path: str, camera_path: str, out: str) -> dict[str, Any]:
+def model_predictor(
+    wf: WingFile,
+    camera: est.Camera,
+    names: list[str],
+    V: float,
+    rho: float,
+    *,
+    order: int = 12,
+    motion_px: float = 5.0,
+    noise_px: float = 0.2,
+    gate_px: float = 2.0,
+) -> Any:
+    """The tracker's predictor of a run: the wing file's reduced model through the camera.
+
+    The model of the markers ``names`` at the run's airspeed
+    (:meth:`WingFile.marker_system`) is seen by the posed, calibrated camera (lens
+    distortion included: :func:`~wingrom.estimation.camera.camera_model` linearises the
+    distorted projection at rest, so its pixels are the video's), reduced to ``order``
+    states in ``0 .. 0.4 rate`` and filtered by the steady-state Kalman filter of
+    :class:`~wingrom.vision.aided.FilterPredictor`. A run's excitation is not known
+    before it is tracked: the force intensity is scaled so that the model's stationary
+    pixel motion is ``motion_px`` RMS, large against ``noise_px``, so the filter follows
+    the measurements and its one-step prediction is the model's.
+
+    Parameters
+    ----------
+    wf : WingFile
+        The wing and its markers.
+    camera : Camera
+        The camera, posed (:func:`~wingrom.estimation.camera.pose_from_markers`), with
+        its lens distortion and frame rate.
+    names : list of str
+        The tracked markers, in the tracker's order.
+    V, rho : float
+        Airspeed (m/s) and density (kg/m^3).
+    order : int
+        Reduced order.
+    motion_px : float
+        RMS marker motion the filter's process noise is scaled to (px).
+    noise_px : float
+        Pixel noise of the tracker (px).
+    gate_px : float
+        Model error added to the gate (px, see
+        :class:`~wingrom.vision.aided.FilterPredictor`).
+
+    Returns
+    -------
+    FilterPredictor
+        The predictor (its rest pixels are the camera's projection of the markers).
+
+    Examples
+    --------
+    >>> callable(model_predictor)
+    True
+    """
+    import scipy.linalg as sla
+
+    from ..aero import gust
+    from ..reduction.dependent import reduce_dependent
+    from ..vision import FilterPredictor
+
+    sys = wf.marker_system(V, rho, names)
+    cam_sys, z0 = est.camera_model(sys, camera, wf.base(names), list(sys.output_names))
+    rom = reduce_dependent(cam_sys, order, (0.0, 2 * np.pi * 0.4 * camera.rate))
+    sig2 = gust.wing_force_sigmas(wf.wing.n_nodes, 1.0, 0.1) ** 2
+    npx = z0.size
+    r2 = np.full(npx, noise_px**2)
+    dt = 1.0 / camera.rate
+    m = est.discrete_model(rom, dt, rom.C, r2, input_cov=sig2, G=rom.D, z0=z0)
+    var = np.trace(m.H @ sla.solve_discrete_lyapunov(m.Ad, m.Q) @ m.H.T) / npx
+    scale = motion_px**2 / var
+    m = est.discrete_model(rom, dt, rom.C, r2, input_cov=scale * sig2, G=rom.D, z0=z0)
+    return FilterPredictor(m, gate_px=gate_px)
+
+
+def run_point(
+    run: Run, wing_path: str, camera_path: str, out: str, tracking: str = "model"
+) -> dict[str, Any]:
     """One campaign task: decode, track and identify one run; writes its files.
 
     Parameters
@@ -158,6 +240,8 @@ def run_point(run: Run, wing_path: str, camera_path: str, out: str) -> dict[str,
         The wing and camera files.
     out : str
         The campaign folder (the run's files go to ``out/runs/<run>/``).
+    tracking : str
+        Where the search windows sit, one of :data:`TRACKING`.
 
     Returns
     -------
@@ -203,8 +287,17 @@ def run_point(run: Run, wing_path: str, camera_path: str, out: str) -> dict[str,
         raise FileFormatError(
             f"run {run.run}: the video has no frame rate and the camera file none"
         )
+    if tracking == "model":
+        posed, _ = est.pose_from_markers(
+            est.Camera(cam.K, np.eye(3), np.zeros(3), cam.width, cam.height, rate, dist=cam.dist),
+            wf.base(names),
+            init,
+        )
+        pred = model_predictor(wf, posed, names, run.airspeed, run.rho)
+    else:
+        pred = RandomWalkPredictor(init)
     t0 = time.perf_counter()
-    res = track(read_ahead(src), make_tracker("centroid"), RandomWalkPredictor(init), init)
+    res = track(read_ahead(src), make_tracker("centroid"), pred, init)
     t_track = time.perf_counter() - t0
     status = np.array(["ok", "gated", "lost"])[res.status]
     tracks = Tracks(names, res.ok_positions(), status)
@@ -218,6 +311,7 @@ def run_point(run: Run, wing_path: str, camera_path: str, out: str) -> dict[str,
     n.update(
         run=run.run,
         track_seconds=float(res.seconds),  # tracking, gating and prediction; no decoding
+        tracking_predictor=tracking,
         decode_track_seconds=t_track,
         rate=rate,
     )
@@ -595,13 +689,15 @@ def predict(wf: WingFile, points: list[dict], seed: int = 0) -> dict[str, Any]:
     }
 
 
-def settings_text(runs_csv: Path, wing: Path, camera: Path) -> str:
-    """The text a resumed campaign must match: the three input files.
+def settings_text(runs_csv: Path, wing: Path, camera: Path, tracking: str = "model") -> str:
+    """The text a resumed campaign must match: the three input files and the tracking.
 
     Parameters
     ----------
     runs_csv, wing, camera : Path
         The input files.
+    tracking : str
+        One of :data:`TRACKING`.
 
     Returns
     -------
@@ -616,10 +712,11 @@ def settings_text(runs_csv: Path, wing: Path, camera: Path) -> str:
     >>> settings_text(p, p, p).count("x")
     3
     """
-    return "".join(
+    files = "".join(
         f"# {k}\n{Path(p).read_text(encoding='utf-8')}\n"
         for k, p in (("runs", runs_csv), ("wing", wing), ("camera", camera))
     )
+    return files if tracking == "model" else f"{files}# tracking\n{tracking}\n"
 
 
 def run_campaign(
@@ -632,6 +729,7 @@ def run_campaign(
     workers: int = 0,
     resume: bool = False,
     progress: bool = True,
+    tracking: str = "model",
 ) -> dict[str, Any]:
     """Track and identify every run (resumable tasks), then predict the flutter speed.
 
@@ -651,6 +749,9 @@ def run_campaign(
         Keep the finished runs of an interrupted campaign in ``out``.
     progress : bool
         Show a progress bar over the runs.
+    tracking : str
+        Where the tracker's search windows sit, one of :data:`TRACKING` (default
+        ``"model"``: the wing file's model predicts every marker).
 
     Returns
     -------
@@ -670,6 +771,8 @@ def run_campaign(
     >>> callable(run_campaign)
     True
     """
+    if tracking not in TRACKING:
+        raise WingromError(f"--tracking: {tracking!r}; use {' or '.join(TRACKING)}")
     runs_csv, wing, camera = Path(runs_csv), Path(wing), Path(camera)
     runs = read_runs(runs_csv)
     wf = load_wing(wing)
@@ -683,7 +786,7 @@ def run_campaign(
 
         names, _ = read_init(r.init)
         check_markers(names, wf, f"runs.csv init {r.init.name} (run {r.run})")
-    led = Ledger(out, settings_text(runs_csv, wing, camera), resume=resume)
+    led = Ledger(out, settings_text(runs_csv, wing, camera, tracking), resume=resume)
     done = set(led.finished())
     results: dict[str, dict] = {}
     for r in runs:
@@ -696,7 +799,9 @@ def run_campaign(
     if todo:
         with open_executor(scheduler, workers) as ex:
             hs = [
-                ex.submit(run_point, r, str(wing), str(camera), str(out), key=f"run.{r.run}")
+                ex.submit(
+                    run_point, r, str(wing), str(camera), str(out), tracking, key=f"run.{r.run}"
+                )
                 for r in todo
             ]
             for o in ex.as_completed(hs):

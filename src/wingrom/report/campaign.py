@@ -116,7 +116,7 @@ def _trend_figure(doc: dict, details: dict, out: Path) -> Path:
     a1.legend(fontsize=8)
     a1.set_title("Frequencies (o SSI, x two-step)", fontsize=10)
     a2.set_title("Damping, 95 % intervals; predicted flutter dotted", fontsize=10)
-    return save_figure(fig, out, "trends")
+    return save_figure(fig, out, "trends", vector=False)  # the report shows the PNG
 
 
 def _first_frame(details: dict, doc: dict, out: Path) -> Path | None:

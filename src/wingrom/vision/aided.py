@@ -124,12 +124,17 @@ class FilterPredictor(Predictor):
     model : DiscreteModel
         Filter model whose measurement rows are the markers' pixels in
         :func:`~wingrom.estimation.camera.pixel_names` order.
+    gate_px : float
+        Pixel error of the model itself (per axis, px; >= 0) added to each marker's
+        innovation covariance: a camera model linearised at rest departs from the true
+        projection by about a pixel at tens of pixels of motion, which a gate on the
+        filter's own covariance alone would reject.
 
     Raises
     ------
     WingromError
         If ``model`` is not a :class:`DiscreteModel`, has an odd number of measurement
-        rows or rest pixels that are not finite.
+        rows or rest pixels that are not finite, or for a negative ``gate_px``.
 
     Examples
     --------
@@ -143,7 +148,7 @@ class FilterPredictor(Predictor):
     ([[10.0, 20.0]], (1, 2, 2))
     """
 
-    def __init__(self, model: DiscreteModel) -> None:
+    def __init__(self, model: DiscreteModel, gate_px: float = 0.0) -> None:
         if not isinstance(model, DiscreteModel):
             raise WingromError(f"model: expected a DiscreteModel, got {type(model).__name__}")
         p = model.H.shape[0]
@@ -159,6 +164,7 @@ class FilterPredictor(Predictor):
         self.n_markers = p // 2
         S = model.H @ self.filter.P @ model.H.T + model.R
         blocks = np.stack([S[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] for i in range(p // 2)])
+        blocks = blocks + positive_float(gate_px, "gate_px", allow_zero=True) ** 2 * np.eye(2)
         self.S = blocks
         self.S_inv = np.linalg.inv(blocks)
 
