@@ -210,3 +210,29 @@ def test_a_campaign_resumes_only_with_the_same_tracking(campaign):
     model = settings_text(runs, wing, cam)
     assert settings_text(runs, wing, cam, "model") == model
     assert settings_text(runs, wing, cam, "free") != model
+
+
+@pytest.mark.parametrize(
+    ("flag", "edit", "says"),
+    [
+        ("--wing", ("y = 1.2", "y = 1.5"), "outside the span"),
+        ("--wing", ("chord_fraction = 0.95", "chord_fraction = 1.2"), "outside the chord"),
+        ("--wing", ("GJ = 100.0\n", ""), "GJ: missing"),
+        ("--camera", ("width = 640", "width = 800"), "image size 800 x 480 differs"),
+        ("--camera", ("rate = ", "fps = "), "fps: unknown key"),
+    ],
+)
+def test_bad_wing_and_camera_files_are_one_line_errors(
+    campaign, tmp_path, capsys, flag, edit, says
+):
+    _, wing, cam, *_ = campaign
+    src = wing if flag == "--wing" else cam
+    text = src.read_text()
+    assert edit[0] in text
+    bad = write_text(tmp_path / src.name, text.replace(edit[0], edit[1]))
+    args = _cmd(campaign, tmp_path / "o")
+    args[args.index(flag) + 1] = str(bad)
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"wingrom: error: {flag} ") and says in err and str(bad) in err
+    assert err.count("\n") == 1

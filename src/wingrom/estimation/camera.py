@@ -461,6 +461,7 @@ class Camera:
             dist = [k1, k2, p1, p2, k3]   # OpenCV's order
             rms_px = 0.08          # optional: calibration reprojection RMS
             images_used = 12       # optional: boards the calibration used
+            rate = 200.0           # optional: frame rate of the videos, frames/s
             [pose]                 # optional: world-to-camera rotation and translation
             R = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
             t = [0, 0, 1.5]        # m
@@ -474,7 +475,8 @@ class Camera:
         path : str or pathlib.Path
             The TOML file.
         rate : float
-            Frame rate of the video the camera takes (frames/s).
+            Frame rate of the video the camera takes (frames/s), when the file gives
+            none.
 
         Returns
         -------
@@ -532,6 +534,8 @@ class Camera:
                     raise ConfigError(f"{src}: [camera] {key}: must be >= 0, got {float(v)}")
         if "images_used" in c:
             _toml_int(c["images_used"], src, "camera", "images_used")
+        if "rate" in c:
+            rate = _toml_array(c["rate"], (), src, "camera", "rate", "a frame rate (frames/s)")
         R, t = np.eye(3), np.zeros(3)
         if "pose" in data:
             p = data["pose"]
@@ -555,7 +559,7 @@ class Camera:
         pose : bool
             Also write the ``[pose]`` section (``R``, ``t``).
         extra : dict, optional
-            Further ``[camera]`` entries: ``rms_px`` and ``images_used``.
+            Further ``[camera]`` entries: ``rms_px``, ``images_used`` and ``rate``.
 
         Returns
         -------
@@ -565,7 +569,7 @@ class Camera:
         Raises
         ------
         ConfigError
-            For an ``extra`` key other than ``rms_px`` or ``images_used``.
+            For an ``extra`` key other than ``rms_px``, ``images_used`` or ``rate``.
 
         Examples
         --------
@@ -574,9 +578,9 @@ class Camera:
         width = 64
         """
         extra = dict(extra or {})
-        bad = [k for k in extra if k not in ("rms_px", "images_used")]
+        bad = [k for k in extra if k not in ("rms_px", "images_used", "rate")]
         if bad:
-            raise ConfigError(f"extra: {bad[0]}: not a [camera] key; use rms_px, images_used")
+            raise ConfigError(f"extra: {bad[0]}: not a [camera] key; use rms_px, images_used, rate")
         num, mat = _toml_float, _toml_matrix
 
         lines = [
@@ -590,13 +594,15 @@ class Camera:
             lines.append(f"rms_px = {num(extra['rms_px'])}")
         if "images_used" in extra:
             lines.append(f"images_used = {int(extra['images_used'])}")
+        if "rate" in extra:
+            lines.append(f"rate = {num(extra['rate'])}")
         if pose:
             lines += ["", "[pose]", f"R = {mat(self.R)}", f"t = [{', '.join(map(num, self.t))}]"]
         return "\n".join(lines) + "\n"
 
 
 _CAMERA_KEYS = {
-    "camera": ("width", "height", "K", "dist", "rms_px", "images_used"),
+    "camera": ("width", "height", "K", "dist", "rms_px", "images_used", "rate"),
     "pose": ("R", "t"),
 }
 

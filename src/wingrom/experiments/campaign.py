@@ -289,7 +289,7 @@ def run_point(
         )
     if tracking == "model":
         posed, _ = est.pose_from_markers(
-            est.Camera(cam.K, np.eye(3), np.zeros(3), cam.width, cam.height, rate, dist=cam.dist),
+            dataclasses.replace(cam.camera, rate=rate),
             wf.base(names),
             init,
         )

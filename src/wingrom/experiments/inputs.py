@@ -1,37 +1,26 @@
 """Inputs of the experiment commands: wing file, camera file, ``tracks.csv``, camera pose.
 
-Each file format has one reader here (:func:`load_wing`, :func:`load_camera`,
-:func:`read_tracks`); the commands use nothing else of the formats.
+The wing and camera files are read by the library's public readers
+(:meth:`wingrom.aero.Wing.from_toml`, :meth:`wingrom.estimation.Camera.from_toml`) and
+the camera is posed by :func:`wingrom.estimation.camera.pose_from_markers`; this module
+names the command-line flag in their messages (:func:`load_wing`, :func:`load_camera`,
+:func:`camera_pose`) and reads ``tracks.csv`` (:func:`read_tracks`).
 """
 
 from __future__ import annotations
 
 import csv
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from .. import estimation as est
-from ..aero import Wing, build_wing
+from ..aero import Wing
+from ..aero.specs import Marker
 from ..errors import FileFormatError, WingromError
 from ..lti.system import StateSpace
-
-WING_KEYS = (
-    "semispan",
-    "chord",
-    "n_sections",
-    "a",
-    "x_alpha",
-    "mass",
-    "I_alpha",
-    "EI_flap",
-    "EI_chord",
-    "GJ",
-    "EA",
-)
-DAMPING = ("modal", "asjes")
 
 
 @dataclass(frozen=True)
@@ -80,11 +69,31 @@ class WingFile:
         """
         return list(self.markers)
 
+    @property
+    def laid_out(self) -> Wing:
+        """The wing carrying :attr:`markers` as its marker layout.
+
+        Returns
+        -------
+        Wing
+            :attr:`wing` itself when its layout already is the file's markers.
+
+        Examples
+        --------
+        >>> wf = WingFile(Wing.paper(n_sections=2), {"a": (0.5, 0.0)}, "modal", 0.0, "w")
+        >>> wf.laid_out.marker_names
+        ['a']
+        """
+        layout = tuple(Marker(n, y, cf) for n, (y, cf) in self.markers.items())
+        if self.wing.marker_layout == layout:
+            return self.wing
+        return replace(self.wing, marker_layout=layout)
+
     def base(self, names: list[str] | None = None) -> np.ndarray:
         """Rest positions (wing frame, m) of the markers ``names``.
 
         ``x = chord_fraction * chord - b (1 + a)`` (aft from the elastic axis), ``y`` the
-        span station, ``z = 0``.
+        span station, ``z = 0`` (:meth:`Wing.markers <wingrom.aero.Wing.markers>`).
 
         Parameters
         ----------
@@ -103,22 +112,18 @@ class WingFile:
         [[-0.0625, 0.5, 0.0]]
         """
         names = self.names if names is None else names
-        w = self.wing
-        return np.array(
-            [
-                [self.markers[n][1] * w.chord - w.b * (1 + w.a), self.markers[n][0], 0.0]
-                for n in names
-            ]
-        )
+        _, P = self.laid_out.markers()
+        return P[[self.names.index(n) for n in names]]
 
     def marker_system(
         self, V: float, rho: float, names: list[str] | None = None, *, zeta: float | None = None
     ) -> StateSpace:
         """The aeroelastic model at ``V`` with the x, y, z displacements of the markers.
 
-        A marker between two nodes moves as the linear interpolation of their heave,
-        pitch, surge, sway and yaw (the root is clamped); its vertical displacement is
-        ``heave - x pitch`` and its spanwise one ``sway + x yaw`` (the wing's edge outputs).
+        The wing's marker outputs (:meth:`Wing.state_space
+        <wingrom.aero.Wing.state_space>`): a marker between two nodes moves as the
+        linear interpolation of their heave, pitch, surge, sway and yaw (the root is
+        clamped).
 
         Parameters
         ----------
@@ -146,53 +151,23 @@ class WingFile:
         True
         """
         names = self.names if names is None else names
-        w = self.wing
-        dofs = ("heave", "pitch", "surge", "sway", "yaw")
-        outs = [f"{d}_{i + 1}" for i in range(w.n_nodes) for d in dofs]
-        sys = w.state_space(
+        return self.laid_out.state_space(
             V,
             rho,
             damping=self.damping,
             zeta=self.zeta if zeta is None else zeta,
             inputs="forces",
-            outputs=outs,
+            outputs=[f"{n}_{c}" for n in names for c in "xyz"],
         )
-        Cd = sys.C.reshape(w.n_nodes, len(dofs), sys.n)
-        ys = np.concatenate([[0.0], w.y])
-        rows, onames = [], []
-        base = self.base(names)
-        for nm, (x, yy, _) in zip(names, base, strict=True):
-            k = int(np.clip(np.searchsorted(ys, yy), 1, ys.size - 1))
-            s = (yy - ys[k - 1]) / (ys[k] - ys[k - 1])
-            node = s * Cd[k - 1] + (0.0 if k == 1 else (1 - s) * Cd[k - 2])
-            h, p, su, sw, yw = node
-            rows += [su, sw + x * yw, h - x * p]
-            onames += [f"{nm}_x", f"{nm}_y", f"{nm}_z"]
-        C = np.array(rows)
-        return StateSpace(
-            sys.A,
-            sys.B,
-            C,
-            np.zeros((C.shape[0], sys.ninputs)),
-            input_names=sys.input_names,
-            output_names=onames,
-        )
-
-
-def _table(data: dict, key: str, source: str) -> dict:
-    t = data.get(key)
-    if not isinstance(t, dict):
-        raise FileFormatError(f"{source}: missing [{key}] table")
-    return t
 
 
 def load_wing(path: str | Path) -> WingFile:
-    """Read a wing file (TOML: ``[wing]`` and one ``[[marker]]`` table per marker).
+    """Read a wing file (:meth:`Wing.from_toml <wingrom.aero.Wing.from_toml>`) with its markers.
 
     Parameters
     ----------
     path : str or Path
-        The file.
+        The file (TOML: ``[wing]`` and one ``[[marker]]`` table per marker; docs/wing.md).
 
     Returns
     -------
@@ -202,8 +177,8 @@ def load_wing(path: str | Path) -> WingFile:
     Raises
     ------
     FileFormatError
-        For a missing or malformed file, an unknown or missing key, or a marker
-        outside the span or chord.
+        For a missing or malformed file, an unknown or missing key, a marker outside the
+        span or chord (the reader's message after ``--wing``), or fewer than three markers.
 
     Examples
     --------
@@ -216,79 +191,29 @@ def load_wing(path: str | Path) -> WingFile:
     ['m1', 'm2', 'm3']
     """
     p = Path(path)
-    src = f"--wing {p}"
     if not p.is_file():
-        raise FileFormatError(f"{src}: no such file; give a wing file (TOML)")
+        raise FileFormatError(f"--wing {p}: no such file; give a wing file (TOML)")
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise FileFormatError(f"{src}: not a readable TOML file ({exc})") from None
-    extra = set(data) - {"wing", "marker"}
-    if extra:
-        raise FileFormatError(f"{src}: unknown table(s) {sorted(extra)}; use [wing] and [[marker]]")
-    w = dict(_table(data, "wing", src))
-    kind = w.pop("wing", None)
-    damping = w.pop("damping", "modal")
-    zeta = w.pop("zeta", 0.02)
-    if damping not in DAMPING:
-        raise FileFormatError(f"{src}: [wing] damping: {damping!r}; use modal or asjes")
-    try:
-        if kind == "uniform":
-            missing = [k for k in WING_KEYS if k not in w]
-            unknown = sorted(set(w) - set(WING_KEYS))
-            if missing or unknown:
-                raise FileFormatError(
-                    f"{src}: [wing] "
-                    + (f"missing key(s) {missing}" if missing else f"unknown key(s) {unknown}")
-                )
-            wing = Wing.uniform(**w)
-        elif kind in ("paper", "goland"):
-            unknown = sorted(set(w) - {"n_sections"})
-            if unknown:
-                raise FileFormatError(f"{src}: [wing] unknown key(s) {unknown} for a preset")
-            wing = build_wing(kind, int(w.get("n_sections", 13)))
-        else:
-            raise FileFormatError(f"{src}: [wing] wing: {kind!r}; use uniform, paper or goland")
-    except FileFormatError:
-        raise
-    except (WingromError, TypeError) as exc:
-        raise FileFormatError(f"{src}: [wing] {exc}") from None
-    markers: dict[str, tuple[float, float]] = {}
-    span = float(wing.y[-1])
-    for i, m in enumerate(data.get("marker", [])):
-        if set(m) != {"name", "y", "chord_fraction"}:
-            raise FileFormatError(
-                f"{src}: [[marker]] {i + 1}: needs exactly name, y, chord_fraction, got {sorted(m)}"
-            )
-        name, y, cf = str(m["name"]), float(m["y"]), float(m["chord_fraction"])
-        if name in markers:
-            raise FileFormatError(f"{src}: [[marker]] {name!r}: duplicate name")
-        if not 0 < y <= span:
-            raise FileFormatError(
-                f"{src}: [[marker]] {name!r}: y = {y} m is outside the span (0, {span}]"
-            )
-        if not 0 <= cf <= 1:
-            raise FileFormatError(
-                f"{src}: [[marker]] {name!r}: chord_fraction = {cf} is outside [0, 1]"
-            )
-        markers[name] = (y, cf)
-    if len(markers) < 3:
-        raise FileFormatError(f"{src}: needs at least 3 [[marker]] tables, got {len(markers)}")
-    return WingFile(wing, markers, damping, float(zeta), str(p))
+        wing = Wing.from_toml(p)
+    except WingromError as exc:
+        raise FileFormatError(f"--wing {exc}") from None
+    if len(wing.marker_layout) < 3:
+        raise FileFormatError(
+            f"--wing {p}: needs at least 3 [[marker]] tables, got {len(wing.marker_layout)}"
+        )
+    markers = {m.name: (m.y, m.chord_fraction) for m in wing.marker_layout}
+    return WingFile(wing, markers, wing.damping, wing.zeta, str(p))
 
 
 @dataclass(frozen=True)
 class CameraFile:
-    """Intrinsics of a calibrated camera.
+    """A calibrated camera as its file gives it: intrinsics, lens, size, maybe frame rate.
 
     Attributes
     ----------
-    K : ndarray, shape (3, 3)
-        Camera matrix.
-    dist : ndarray, shape (5,)
-        OpenCV distortion ``k1, k2, p1, p2, k3``.
-    width, height : int
-        Image size (px).
+    camera : Camera
+        The camera (:meth:`Camera.from_toml <wingrom.estimation.Camera.from_toml>`);
+        its pose is the file's (none: placed by :func:`camera_pose`).
     rms_px : float
         Calibration reprojection RMS (px); NaN when unknown.
     rate : float or None
@@ -296,35 +221,102 @@ class CameraFile:
 
     Examples
     --------
-    >>> CameraFile(np.eye(3), np.zeros(5), 640, 480, 0.1, None).width
+    >>> c = est.Camera(np.diag([500.0, 500.0, 1.0]), np.eye(3), np.zeros(3), 640, 480)
+    >>> CameraFile(c, 0.1, None).width
     640
     """
 
-    K: np.ndarray
-    dist: np.ndarray
-    width: int
-    height: int
+    camera: est.Camera
     rms_px: float
     rate: float | None
 
+    @property
+    def K(self) -> np.ndarray:
+        """Camera matrix.
+
+        Returns
+        -------
+        ndarray, shape (3, 3)
+            ``K``.
+
+        Examples
+        --------
+        >>> c = est.Camera(np.diag([500.0, 500.0, 1.0]), np.eye(3), np.zeros(3))
+        >>> CameraFile(c, 0.1, None).K[0, 0]
+        np.float64(500.0)
+        """
+        return self.camera.K
+
+    @property
+    def dist(self) -> np.ndarray:
+        """OpenCV distortion ``k1, k2, p1, p2, k3``.
+
+        Returns
+        -------
+        ndarray, shape (5,)
+            The coefficients.
+
+        Examples
+        --------
+        >>> c = est.Camera(np.diag([500.0, 500.0, 1.0]), np.eye(3), np.zeros(3))
+        >>> CameraFile(c, 0.1, None).dist.tolist()
+        [0.0, 0.0, 0.0, 0.0, 0.0]
+        """
+        return self.camera.dist
+
+    @property
+    def width(self) -> int:
+        """Image width (px).
+
+        Returns
+        -------
+        int
+            The width.
+
+        Examples
+        --------
+        >>> c = est.Camera(np.diag([500.0, 500.0, 1.0]), np.eye(3), np.zeros(3), 640, 480)
+        >>> CameraFile(c, 0.1, None).width
+        640
+        """
+        return int(self.camera.width)
+
+    @property
+    def height(self) -> int:
+        """Image height (px).
+
+        Returns
+        -------
+        int
+            The height.
+
+        Examples
+        --------
+        >>> c = est.Camera(np.diag([500.0, 500.0, 1.0]), np.eye(3), np.zeros(3), 640, 480)
+        >>> CameraFile(c, 0.1, None).height
+        480
+        """
+        return int(self.camera.height)
+
 
 def load_camera(path: str | Path) -> CameraFile:
-    """Read a camera file (TOML ``[camera]``: width, height, K, dist, rms_px, images_used).
+    """Read a camera file (:meth:`Camera.from_toml <wingrom.estimation.Camera.from_toml>`).
 
     Parameters
     ----------
     path : str or Path
-        The file.
+        The file (TOML ``[camera]``: width, height, K, dist, and optionally rms_px,
+        images_used, rate; ``wingrom calibrate`` writes it).
 
     Returns
     -------
     CameraFile
-        The intrinsics.
+        The camera with its calibration RMS and frame rate.
 
     Raises
     ------
     FileFormatError
-        For a missing or malformed file or key.
+        For a missing or malformed file or key (the reader's message after ``--camera``).
 
     Examples
     --------
@@ -337,36 +329,17 @@ def load_camera(path: str | Path) -> CameraFile:
     np.float64(-0.1)
     """
     p = Path(path)
-    src = f"--camera {p}"
     if not p.is_file():
-        raise FileFormatError(f"{src}: no such file; give a camera file (wingrom calibrate)")
+        raise FileFormatError(f"--camera {p}: no such file; give a camera file (wingrom calibrate)")
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise FileFormatError(f"{src}: not a readable TOML file ({exc})") from None
-    c = _table(data, "camera", src)
-    known = {"width", "height", "K", "dist", "rms_px", "images_used", "rate"}
-    unknown = sorted(set(c) - known)
-    if unknown:
-        raise FileFormatError(f"{src}: [camera] unknown key(s) {unknown}")
-    missing = [k for k in ("width", "height", "K", "dist") if k not in c]
-    if missing:
-        raise FileFormatError(f"{src}: [camera] missing key(s) {missing}")
-    try:
-        K = np.array(c["K"], dtype=float)
-        dist = np.array(c["dist"], dtype=float)
-    except (TypeError, ValueError):
-        raise FileFormatError(f"{src}: [camera] K and dist must be numbers") from None
-    if K.shape != (3, 3) or dist.shape != (5,):
-        raise FileFormatError(f"{src}: [camera] K must be 3 x 3 and dist 5 numbers")
+        cam = est.Camera.from_toml(p)
+    except WingromError as exc:
+        raise FileFormatError(f"--camera {exc}") from None
+    # the reader has checked these two optional numbers; the Camera keeps neither
+    c = tomllib.loads(p.read_text(encoding="utf-8"))["camera"]
     rate = c.get("rate")
     return CameraFile(
-        K,
-        dist,
-        int(c["width"]),
-        int(c["height"]),
-        float(c.get("rms_px", np.nan)),
-        None if rate is None else float(rate),
+        cam, float(c.get("rms_px", np.nan)), None if rate is None else float(cam.rate)
     )
 
 
@@ -477,7 +450,7 @@ def read_tracks(path: str | Path, flag: str = "--tracks") -> Tracks:
 
 
 def undistort(pixels: np.ndarray, cam: CameraFile) -> np.ndarray:
-    """Ideal pinhole pixels of distorted ones (NaN kept).
+    """Ideal pinhole pixels of distorted ones (NaN kept; :meth:`Camera.undistort`).
 
     Parameters
     ----------
@@ -493,21 +466,13 @@ def undistort(pixels: np.ndarray, cam: CameraFile) -> np.ndarray:
 
     Examples
     --------
-    >>> cam = CameraFile(np.array([[500.0, 0, 320], [0, 500, 240], [0, 0, 1]]),
-    ...                  np.zeros(5), 640, 480, 0.0, None)
-    >>> undistort(np.array([[100.0, 50.0]]), cam).round(6).tolist()
+    >>> c = est.Camera(np.array([[500.0, 0, 320], [0, 500, 240], [0, 0, 1]]), np.eye(3),
+    ...                np.zeros(3), 640, 480)
+    >>> undistort(np.array([[100.0, 50.0]]), CameraFile(c, 0.0, None)).round(6).tolist()
     [[100.0, 50.0]]
     """
-    import cv2
-
     shape = pixels.shape
-    flat = pixels.reshape(-1, 2)
-    out = np.full_like(flat, np.nan)
-    ok = np.all(np.isfinite(flat), axis=1)
-    if ok.any():
-        pts = flat[ok].reshape(-1, 1, 2).astype(np.float64)
-        out[ok] = cv2.undistortPoints(pts, cam.K, cam.dist, P=cam.K).reshape(-1, 2)
-    return out.reshape(shape)
+    return cam.camera.undistort(pixels.reshape(-1, 2)).reshape(shape)
 
 
 def camera_pose(
@@ -515,8 +480,9 @@ def camera_pose(
 ) -> tuple[est.Camera, float]:
     """The camera's pose from the markers' rest positions and their (distorted) pixels.
 
-    ``solvePnP`` (iterative, refined by Levenberg-Marquardt) with the calibrated
-    intrinsics and distortion.
+    :func:`~wingrom.estimation.camera.pose_from_markers` with the calibrated intrinsics
+    and distortion; the camera returned is the posed pinhole, for undistorted pixels
+    (:func:`undistort`).
 
     Parameters
     ----------
@@ -532,43 +498,26 @@ def camera_pose(
     Returns
     -------
     camera : Camera
-        The pinhole camera (``K``, pose) for undistorted pixels.
+        The pinhole camera (``K``, pose, no distortion) for undistorted pixels.
     rms_px : float
-        Reprojection RMS of the markers (px).
+        Reprojection RMS of the markers through the lens (px).
 
     Raises
     ------
     EstimationError
-        For fewer than 4 markers or a failed solve.
+        For fewer than 4 markers with pixels or a failed solve.
 
     Examples
     --------
     >>> c = est.Camera.looking_at((-1.0, 0.5, 0.8), (0.0, 0.5, 0.0), focal_px=500.0,
     ...                           width=640, height=480)
     >>> P = np.array([[0.0, 0.2, 0], [0.1, 0.4, 0], [-0.05, 0.8, 0], [0.1, 1.0, 0]])
-    >>> cf = CameraFile(c.K, np.zeros(5), 640, 480, 0.0, None)
-    >>> cam, rms = camera_pose(cf, P, c.project(P), 100.0)
+    >>> cam, rms = camera_pose(CameraFile(c, 0.0, None), P, c.project(P), 100.0)
     >>> bool(rms < 1e-6)
     True
     """
-    import cv2
-
-    from ..errors import EstimationError
-
-    if base.shape[0] < 4:
-        raise EstimationError("markers: the camera pose needs at least 4 markers")
-    obj, img = base.astype(np.float64), pixels.astype(np.float64)
-    ok, rvec, tvec = cv2.solvePnP(obj, img, cam.K, cam.dist, flags=cv2.SOLVEPNP_IPPE)
-    if not ok:
-        raise EstimationError("markers: solvePnP found no camera pose from the rest pixels")
-    rvec, tvec = cv2.solvePnPRefineLM(obj, img, cam.K, cam.dist, rvec, tvec)
-    proj, _ = cv2.projectPoints(obj, rvec, tvec, cam.K, cam.dist)
-    rms = float(np.sqrt(np.mean(np.sum((proj.reshape(-1, 2) - img) ** 2, axis=1))))
-    R, _ = cv2.Rodrigues(rvec)
-    return (
-        est.Camera(cam.K, R, tvec.reshape(3), width=cam.width, height=cam.height, rate=rate),
-        rms,
-    )
+    posed, rms = est.pose_from_markers(replace(cam.camera, rate=rate), base, pixels)
+    return replace(posed, dist=np.zeros(5)), rms
 
 
 def check_markers(names: list[str], wf: WingFile, flag: str) -> None:

@@ -8,6 +8,7 @@ distortion (:func:`project`), and the files the experiment commands read.
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -94,7 +95,7 @@ def camera(width: int = 640, height: int = 480, rate: float = 200.0) -> est.Came
 
 
 def camera_toml(cam: est.Camera, dist: np.ndarray, rms_px: float = 0.0) -> str:
-    """A camera file for ``cam``'s intrinsics and ``dist``.
+    """A camera file for ``cam``'s intrinsics, ``dist`` and frame rate (:meth:`Camera.to_toml`).
 
     Parameters
     ----------
@@ -115,12 +116,7 @@ def camera_toml(cam: est.Camera, dist: np.ndarray, rms_px: float = 0.0) -> str:
     >>> "dist" in camera_toml(camera(), np.zeros(5))
     True
     """
-    K = ", ".join("[" + ", ".join(f"{v:.6f}" for v in row) + "]" for row in cam.K)
-    return (
-        f"[camera]\nwidth = {cam.width}\nheight = {cam.height}\nK = [{K}]\n"
-        f"dist = [{', '.join(f'{v:.6f}' for v in dist)}]\nrms_px = {rms_px}\n"
-        f"rate = {cam.rate}\n"
-    )
+    return replace(cam, dist=dist).to_toml(extra={"rms_px": rms_px, "rate": cam.rate})
 
 
 def simulate_markers(
@@ -163,6 +159,8 @@ def simulate_markers(
 def project(cam: est.Camera, dist: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Pixels of world points through ``cam`` with OpenCV lens distortion ``dist``.
 
+    :meth:`Camera.project <wingrom.estimation.Camera.project>` of ``cam`` with ``dist``.
+
     Parameters
     ----------
     cam : Camera
@@ -184,11 +182,7 @@ def project(cam: est.Camera, dist: np.ndarray, points: np.ndarray) -> np.ndarray
     >>> bool(np.allclose(project(c, np.zeros(5), P), c.project(P)))
     True
     """
-    import cv2
-
-    rvec, _ = cv2.Rodrigues(cam.R)
-    flat = points.reshape(-1, 3).astype(np.float64)
-    px, _ = cv2.projectPoints(flat, rvec, cam.t.astype(np.float64), cam.K, dist)
+    px = replace(cam, dist=np.asarray(dist, float)).project(points.reshape(-1, 3))
     return px.reshape(*points.shape[:-1], 2)
 
 
