@@ -12,7 +12,9 @@ rendered once; then, in the same process and one thread (BLAS and OpenCV):
   the campaign may use a second core while it decodes (``decode_thread`` in the JSON);
   ``*_cpu_seconds`` are the process's CPU time, both threads counted;
 * ``track_identify`` - the tracking (no decoding) plus identification time per run, from
-  the campaign's own timings.
+  the campaign's own timings: ``track_identify_fps`` from the CPU time of the thread that
+  tracks and identifies (one core's work, unaffected by the reader thread and other
+  processes), ``track_identify_fps_wall`` from the elapsed time.
 
 Writes benchmarks/results/campaign.json.
 
@@ -126,10 +128,15 @@ def _main() -> None:
     }
     ident = float(np.sum([n["seconds"] for n in per]))
     track = float(np.sum([n["track_seconds"] for n in per]))
+    ident_cpu = float(np.sum([n["identify_cpu_seconds"] for n in per]))
+    track_cpu = float(np.sum([n["track_cpu_seconds"] for n in per]))
     out.update(
         identify_seconds=ident,
         track_seconds=track,
-        track_identify_fps=frames / (track + ident),
+        identify_cpu_seconds=ident_cpu,
+        track_cpu_seconds=track_cpu,
+        track_identify_fps=frames / (track_cpu + ident_cpu),
+        track_identify_fps_wall=frames / (track + ident),
     )
     print(json.dumps(out, indent=2))
     write_text(OUT, json.dumps(out, indent=2) + "\n")

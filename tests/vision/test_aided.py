@@ -112,7 +112,7 @@ def test_track_reports_bad_input():
     with pytest.raises(WingromError, match="initial: 2 markers"):
         track(frames, CentroidTracker(), RandomWalkPredictor([[1.0, 1.0]]), r.truth[0])
     res = track(frames, make_tracker("kcf", 16), RandomWalkPredictor(r.truth[0]), r.truth[0])
-    assert res.status.shape == (2, 2) and res.seconds > 0
+    assert res.status.shape == (2, 2) and res.seconds > 0 and res.cpu_seconds > 0
 
 
 def _delay(res, r, m):

@@ -304,13 +304,17 @@ def run_point(
     rd = Path(out) / "runs" / run.run
     rd.mkdir(parents=True, exist_ok=True)
     write_tracks(rd / "tracks.csv", res, names)
+    c0 = time.thread_time()
     ir = identify_tracks(
         tracks, wf, cam, run.airspeed, run.rho, rate, source=f"run {run.run} ({run.video.name})"
     )
+    c_identify = time.thread_time() - c0
     n = dict(ir.numbers)
     n.update(
         run=run.run,
         track_seconds=float(res.seconds),  # tracking, gating and prediction; no decoding
+        track_cpu_seconds=float(res.cpu_seconds),
+        identify_cpu_seconds=c_identify,
         tracking_predictor=tracking,
         decode_track_seconds=t_track,
         rate=rate,

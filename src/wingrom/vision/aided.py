@@ -326,6 +326,9 @@ class TrackResult:
         Mahalanobis distance squared of each measurement (NaN where lost).
     seconds : float
         Time spent tracking, gating and updating after frame 0 (not reading frames), s.
+    cpu_seconds : float
+        The same spans as CPU time of the tracking thread, s: what they take on one
+        core of their own, whatever else the machine (or a reader thread) runs.
 
     Examples
     --------
@@ -342,6 +345,7 @@ class TrackResult:
     states: np.ndarray
     d2: np.ndarray
     seconds: float = 0.0
+    cpu_seconds: float = 0.0
 
     def ok_positions(self) -> np.ndarray:
         """Positions of ``ok`` markers, NaN elsewhere.
@@ -713,11 +717,11 @@ def track(
     d2s.append(np.zeros(n))
     status = np.zeros(n, np.int8)
     lost_for = np.zeros(n, np.int64)
-    busy = 0.0
+    busy = cpu = 0.0
     for k, frame in enumerate(it, start=1):
         if n_frames is not None and k >= n_frames:
             break
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         zp, S_inv = predictor.predict()
         f = check_frame(frame, first.shape, f"frame {k}")
         centres = radius = None
@@ -731,12 +735,13 @@ def track(
         z[status != OK] = np.nan
         states.append(np.asarray(predictor.update(z), float).copy())
         busy += time.perf_counter() - t0
+        cpu += time.thread_time() - c0
         pos.append(p)
         stat.append(status)
         pred.append(zp)
         d2s.append(d2)
     return TrackResult(
-        np.array(pos), np.array(stat), np.array(pred), np.array(states), np.array(d2s), busy
+        np.array(pos), np.array(stat), np.array(pred), np.array(states), np.array(d2s), busy, cpu
     )
 
 
