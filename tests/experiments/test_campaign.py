@@ -118,6 +118,19 @@ def test_init_markers_not_in_the_wing(campaign, tmp_path, capsys):
     assert "init" in err and "'zz'" in err
 
 
+def test_init_with_too_few_markers_for_the_pose(campaign, tmp_path, capsys):
+    d = campaign[0]
+    lines = (d / "r0_init.csv").read_text().splitlines()
+    (d / "three_init.csv").write_text("\n".join(lines[:4]) + "\n")
+    rows = list(campaign[5])
+    rows[1] = rows[1].replace("r0_init.csv", "three_init.csv")
+    runs = write_text(d / "runs_three.csv", "\n".join(rows) + "\n")
+    assert main(_cmd(campaign, tmp_path / "o", runs)) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("wingrom: error: runs.csv init three_init.csv (run r0)")
+    assert "at least 4 markers" in err
+
+
 def test_prediction_needs_three_points():
     wf = load_wing(syn.write_files(__import__("tempfile").mkdtemp(), np.zeros(5))[0])
     with pytest.raises(Exception, match="at least three"):

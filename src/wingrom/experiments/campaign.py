@@ -172,9 +172,10 @@ def model_predictor(
     distorted projection at rest, so its pixels are the video's), reduced to ``order``
     states in ``0 .. 0.4 rate`` and filtered by the steady-state Kalman filter of
     :class:`~wingrom.vision.aided.FilterPredictor`. A run's excitation is not known
-    before it is tracked: the force intensity is scaled so that the model's stationary
-    pixel motion is ``motion_px`` RMS, large against ``noise_px``, so the filter follows
-    the measurements and its one-step prediction is the model's.
+    before it is tracked: the force intensity is scaled so that the pixel motion it builds
+    up over 256 frames is ``motion_px`` RMS, large against ``noise_px``, so the filter
+    follows the measurements and its one-step prediction is the model's (a run above the
+    model's own flutter speed included).
 
     Parameters
     ----------
@@ -207,8 +208,6 @@ def model_predictor(
     >>> callable(model_predictor)
     True
     """
-    import scipy.linalg as sla
-
     from ..aero import gust
     from ..reduction.dependent import reduce_dependent
     from ..vision import FilterPredictor
@@ -221,8 +220,13 @@ def model_predictor(
     r2 = np.full(npx, noise_px**2)
     dt = 1.0 / camera.rate
     m = est.discrete_model(rom, dt, rom.C, r2, input_cov=sig2, G=rom.D, z0=z0)
-    var = np.trace(m.H @ sla.solve_discrete_lyapunov(m.Ad, m.Q) @ m.H.T) / npx
-    scale = motion_px**2 / var
+    # the pixel variance the noise builds up over 256 frames (doubling: P_2k = P_k + A^k P_k
+    # A^k'): about the decay time of a lightly damped mode, and finite for a run above the
+    # model's own flutter speed, where no stationary variance exists
+    P, An = m.Q, m.Ad
+    for _ in range(8):
+        P, An = P + An @ P @ An.T, An @ An
+    scale = motion_px**2 / (np.trace(m.H @ P @ m.H.T) / npx)
     m = est.discrete_model(rom, dt, rom.C, r2, input_cov=scale * sig2, G=rom.D, z0=z0)
     return FilterPredictor(m, gate_px=gate_px)
 
@@ -288,11 +292,15 @@ def run_point(
             f"run {run.run}: the video has no frame rate and the camera file none"
         )
     if tracking == "model":
-        posed, _ = est.pose_from_markers(
-            dataclasses.replace(cam.camera, rate=rate),
-            wf.base(names),
-            init,
-        )
+        try:
+            posed, _ = est.pose_from_markers(
+                dataclasses.replace(cam.camera, rate=rate), wf.base(names), init
+            )
+        except WingromError as exc:
+            raise FileFormatError(
+                f"runs.csv init {run.init.name} (run {run.run}): the camera pose from its "
+                f"markers failed ({exc}); give at least 4 markers spread over the wing"
+            ) from None
         pred = model_predictor(wf, posed, names, run.airspeed, run.rho)
     else:
         pred = RandomWalkPredictor(init)
