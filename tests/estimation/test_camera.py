@@ -186,6 +186,8 @@ def test_camera_file_round_trip_is_exact(tmp_path):
     f.write_text(cam.to_toml())  # no pose: at the origin, looking along +z
     back = tracking.Camera.from_toml(f)
     assert np.array_equal(back.R, np.eye(3)) and np.array_equal(back.t, np.zeros(3))
+    f.write_text(cam.to_toml(extra={"rate": 1000.0}))  # the file's frame rate wins
+    assert tracking.Camera.from_toml(f, rate=200.0).rate == 1000.0
 
 
 _GOOD = """[camera]
@@ -221,6 +223,8 @@ dist = [-0.15, 0.0, 0.0, 0.0, 0.0]
             r"\[pose\] R",
         ),
         (lambda s: s.replace("[camera]", "[camera"), "not valid TOML"),
+        (lambda s: s + "rate = -200.0\n", r"\[camera\] rate: "),
+        (lambda s: s + 'rate = "fast"\n', r"\[camera\] rate: must be a frame rate"),
     ],
 )
 def test_bad_camera_file_names_key_and_file(tmp_path, edit, match):
