@@ -64,6 +64,9 @@ def test_campaign_writes_the_schema_and_resumes(campaign, tmp_path):
     # the model is the truth here: its flutter speed is the sweep's
     assert abs(doc["model_flutter_speed"] / campaign[4] - 1) < 1e-3
     assert (out / "report.html").is_file() and (out / "report.md").is_file()
+    # the default: the wing model's prediction placed the search windows
+    run0 = json.loads((out / "runs" / "r0" / "identify.json").read_text())
+    assert run0["tracking_predictor"] == "model"
     assert not (out / ".wingrom-run").exists()
     # a finished run is not redone: the recorded numbers are reused on resume
     from wingrom.experiments.campaign import settings_text
@@ -115,6 +118,19 @@ def test_init_markers_not_in_the_wing(campaign, tmp_path, capsys):
     assert "init" in err and "'zz'" in err
 
 
+def test_init_with_too_few_markers_for_the_pose(campaign, tmp_path, capsys):
+    d = campaign[0]
+    lines = (d / "r0_init.csv").read_text().splitlines()
+    (d / "three_init.csv").write_text("\n".join(lines[:4]) + "\n")
+    rows = list(campaign[5])
+    rows[1] = rows[1].replace("r0_init.csv", "three_init.csv")
+    runs = write_text(d / "runs_three.csv", "\n".join(rows) + "\n")
+    assert main(_cmd(campaign, tmp_path / "o", runs)) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("wingrom: error: runs.csv init three_init.csv (run r0)")
+    assert "at least 4 markers" in err
+
+
 def test_prediction_needs_three_points():
     wf = load_wing(syn.write_files(__import__("tempfile").mkdtemp(), np.zeros(5))[0])
     with pytest.raises(Exception, match="at least three"):
@@ -146,3 +162,90 @@ def test_model_updating_recovers_known_factors_and_flutter_speed(tmp_path):
     assert abs(res["speed"] / v_true - 1) < 0.01
     assert res["interval"][0] <= v_true <= res["interval"][1]
     assert abs(v_file / v_true - 1) > 0.02  # the file's model alone is off
+
+
+def _occluded_run(tmp_path, dist):
+    """A 1.5 s run through a lens with distortion; the tip's leading-edge marker hidden 0.1 s."""
+    import dataclasses
+
+    from wingrom.vision.render import Appearance, Occluder, Renderer
+
+    wf = load_wing(syn.write_files(tmp_path, np.zeros(5), RATE)[0])
+    vf = flutter(wf.wing, speeds=np.linspace(2, 100, 300), zeta=wf.zeta).speed
+    V = 0.8 * vf
+    disp = syn.simulate_markers(wf, V, 1.225, 1.5, RATE, seed=3)
+    cam = dataclasses.replace(syn.camera(rate=RATE), dist=np.asarray(dist, float))
+    tip = wf.names.index("le3")
+    first = Renderer(cam, wf.base(), disp[:1], Appearance(radius_m=0.008), seed=1).truth[0]
+    u, v = first[tip]
+    occ = Occluder(0.5, 20 / RATE, (u - 10, v - 18, u + 10, v + 22), level=40.0)
+    look = Appearance(radius_m=0.008, noise=1.5, occluders=(occ,))
+    r = Renderer(cam, wf.base(), disp, look, seed=2)
+    return wf, cam, V, r, tip
+
+
+def test_model_aided_tracking_follows_a_hidden_marker_through_the_distorted_lens(tmp_path):
+    """The wing model's prediction places the windows: the renderer's truth is the reference."""
+    from wingrom import estimation as est
+    from wingrom.experiments.campaign import model_predictor
+    from wingrom.vision import RandomWalkPredictor, make_tracker, track
+
+    wf, cam, V, r, tip = _occluded_run(tmp_path, [-0.15, 0.02, 0.0, 0.0, 0.0])
+    truth, visible = r.truth, r.visible
+    hidden = np.flatnonzero(~visible[:, tip])
+    assert hidden.size >= 18 and visible[:, [i for i in range(truth.shape[1]) if i != tip]].all()
+    k_back = hidden[-1] + 1
+    # what the campaign does: the pose from the INIT pixels, the model through that camera
+    unposed = est.Camera(cam.K, np.eye(3), np.zeros(3), cam.width, cam.height, RATE, cam.dist)
+    posed, _ = est.pose_from_markers(unposed, wf.base(), truth[0])
+    pred = model_predictor(wf, posed, wf.names, V, 1.225)
+    res = track(r.frames(), make_tracker("centroid"), pred, truth[0])
+    st = res.status
+    assert (st[hidden, tip] == 2).all()  # hidden: lost, never guessed
+    assert (st[k_back + 2 :, tip] == 0).all()  # back within 2 frames of reappearing
+    ok = st == 0
+    err = np.linalg.norm(res.positions - truth[: st.shape[0]], axis=2)
+    assert err[ok].max() < 0.5  # every ok sample on its own marker (no swap)
+    # the model carried the hidden marker: its windows stayed on it
+    model_miss = np.linalg.norm(res.predicted[hidden, tip] - truth[hidden, tip], axis=1)
+    motion = np.linalg.norm(truth[hidden, tip] - truth[hidden[0] - 1, tip], axis=1)
+    assert model_miss.max() < 3.0 and model_miss.max() < 0.5 * motion.max()
+    # the model-free random walk stays where the marker was lost
+    free = track(r.frames(), make_tracker("centroid"), RandomWalkPredictor(truth[0]), truth[0])
+    free_miss = np.linalg.norm(free.predicted[hidden, tip] - truth[hidden, tip], axis=1)
+    assert free_miss.max() > 2 * model_miss.max()
+
+
+def test_a_campaign_resumes_only_with_the_same_tracking(campaign):
+    from wingrom.experiments.campaign import settings_text
+
+    _, wing, cam, runs, *_ = campaign
+    model = settings_text(runs, wing, cam)
+    assert settings_text(runs, wing, cam, "model") == model
+    assert settings_text(runs, wing, cam, "free") != model
+
+
+@pytest.mark.parametrize(
+    ("flag", "edit", "says"),
+    [
+        ("--wing", ("y = 1.2", "y = 1.5"), "outside the span"),
+        ("--wing", ("chord_fraction = 0.95", "chord_fraction = 1.2"), "outside the chord"),
+        ("--wing", ("GJ = 100.0\n", ""), "GJ: missing"),
+        ("--camera", ("width = 640", "width = 800"), "image size 800 x 480 differs"),
+        ("--camera", ("rate = ", "fps = "), "fps: unknown key"),
+    ],
+)
+def test_bad_wing_and_camera_files_are_one_line_errors(
+    campaign, tmp_path, capsys, flag, edit, says
+):
+    _, wing, cam, *_ = campaign
+    src = wing if flag == "--wing" else cam
+    text = src.read_text()
+    assert edit[0] in text
+    bad = write_text(tmp_path / src.name, text.replace(edit[0], edit[1]))
+    args = _cmd(campaign, tmp_path / "o")
+    args[args.index(flag) + 1] = str(bad)
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"wingrom: error: {flag} ") and says in err and str(bad) in err
+    assert err.count("\n") == 1

@@ -124,12 +124,17 @@ class FilterPredictor(Predictor):
     model : DiscreteModel
         Filter model whose measurement rows are the markers' pixels in
         :func:`~wingrom.estimation.camera.pixel_names` order.
+    gate_px : float
+        Pixel error of the model itself (per axis, px; >= 0) added to each marker's
+        innovation covariance: a camera model linearised at rest departs from the true
+        projection by about a pixel at tens of pixels of motion, which a gate on the
+        filter's own covariance alone would reject.
 
     Raises
     ------
     WingromError
         If ``model`` is not a :class:`DiscreteModel`, has an odd number of measurement
-        rows or rest pixels that are not finite.
+        rows or rest pixels that are not finite, or for a negative ``gate_px``.
 
     Examples
     --------
@@ -143,7 +148,7 @@ class FilterPredictor(Predictor):
     ([[10.0, 20.0]], (1, 2, 2))
     """
 
-    def __init__(self, model: DiscreteModel) -> None:
+    def __init__(self, model: DiscreteModel, gate_px: float = 0.0) -> None:
         if not isinstance(model, DiscreteModel):
             raise WingromError(f"model: expected a DiscreteModel, got {type(model).__name__}")
         p = model.H.shape[0]
@@ -159,6 +164,7 @@ class FilterPredictor(Predictor):
         self.n_markers = p // 2
         S = model.H @ self.filter.P @ model.H.T + model.R
         blocks = np.stack([S[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] for i in range(p // 2)])
+        blocks = blocks + positive_float(gate_px, "gate_px", allow_zero=True) ** 2 * np.eye(2)
         self.S = blocks
         self.S_inv = np.linalg.inv(blocks)
 
@@ -320,6 +326,9 @@ class TrackResult:
         Mahalanobis distance squared of each measurement (NaN where lost).
     seconds : float
         Time spent tracking, gating and updating after frame 0 (not reading frames), s.
+    cpu_seconds : float
+        The same spans as CPU time of the tracking thread, s: what they take on one
+        core of their own, whatever else the machine (or a reader thread) runs.
 
     Examples
     --------
@@ -336,6 +345,7 @@ class TrackResult:
     states: np.ndarray
     d2: np.ndarray
     seconds: float = 0.0
+    cpu_seconds: float = 0.0
 
     def ok_positions(self) -> np.ndarray:
         """Positions of ``ok`` markers, NaN elsewhere.
@@ -707,11 +717,11 @@ def track(
     d2s.append(np.zeros(n))
     status = np.zeros(n, np.int8)
     lost_for = np.zeros(n, np.int64)
-    busy = 0.0
+    busy = cpu = 0.0
     for k, frame in enumerate(it, start=1):
         if n_frames is not None and k >= n_frames:
             break
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         zp, S_inv = predictor.predict()
         f = check_frame(frame, first.shape, f"frame {k}")
         centres = radius = None
@@ -725,12 +735,13 @@ def track(
         z[status != OK] = np.nan
         states.append(np.asarray(predictor.update(z), float).copy())
         busy += time.perf_counter() - t0
+        cpu += time.thread_time() - c0
         pos.append(p)
         stat.append(status)
         pred.append(zp)
         d2s.append(d2)
     return TrackResult(
-        np.array(pos), np.array(stat), np.array(pred), np.array(states), np.array(d2s), busy
+        np.array(pos), np.array(stat), np.array(pred), np.array(states), np.array(d2s), busy, cpu
     )
 
 
