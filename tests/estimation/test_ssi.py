@@ -7,17 +7,17 @@ import pytest
 import scipy.linalg as sla
 
 from wingrom.errors import EstimationError, ShapeError, WingromError
-from wingrom.estimation.ssi import output_covariances, ssi_cov
+from wingrom.estimation.ssi import block_rows, output_covariances, ssi_cov
 
 FREQ = (3.0, 7.5, 13.0, 22.0)
 ZETA = (0.01, 0.02, 0.03, 0.5)  # the last one far too damped to resolve from 30 s
 DT = 1 / 200
 
 
-def _system(m: int = 6) -> tuple[np.ndarray, np.ndarray]:
-    n = len(FREQ)
+def _system(m: int = 6, freq=FREQ, zeta=ZETA) -> tuple[np.ndarray, np.ndarray]:
+    n = len(freq)
     A = np.zeros((2 * n, 2 * n))
-    for i, (f, z) in enumerate(zip(FREQ, ZETA, strict=True)):
+    for i, (f, z) in enumerate(zip(freq, zeta, strict=True)):
         w = 2 * np.pi * f
         A[2 * i, 2 * i + 1] = 1.0
         A[2 * i + 1, 2 * i] = -w * w
@@ -27,9 +27,11 @@ def _system(m: int = 6) -> tuple[np.ndarray, np.ndarray]:
     return A, C
 
 
-def _record(seed: int, N: int = 6000, noise: float = 0.1, lost: float = 0.0) -> np.ndarray:
+def _record(
+    seed: int, N: int = 6000, noise: float = 0.1, lost: float = 0.0, system=None
+) -> np.ndarray:
     """Exact discrete-time response (x[k+1] = e^{A dt} x[k] + w[k]) plus sensor noise."""
-    A, C = _system()
+    A, C = system or _system()
     rng = np.random.default_rng(seed)
     Ad = sla.expm(A * DT)
     w = rng.standard_normal((N, A.shape[0])) * (np.arange(A.shape[0]) % 2)
@@ -90,6 +92,44 @@ def test_light_modes_within_tolerance_and_interval_coverage():
                 assert m.damping_interval[0] <= 0.5 <= m.damping_interval[1]
     assert good >= 0.8 * total, (good, total)
     assert covered >= 0.8 * total, (covered, total)
+
+
+def _damping_errors(lags_of, seeds=range(12)):
+    """Damping errors and interval coverage of a well-damped mode (19 Hz, 8 %) beside
+    a heavily damped one (8 Hz, 30 %) and a lighter one (40 Hz, 5 %), 30 s records."""
+    freq, zeta = (8.0, 19.0, 40.0), (0.3, 0.08, 0.05)
+    sys_ = _system(6, freq, zeta)
+    err, inside = [], []
+    for seed in seeds:
+        y = _record(seed, noise=0.02, system=sys_)
+        res = ssi_cov(y, DT, lags=lags_of(freq, zeta), orders=range(2, 31, 2), f_max=80.0)
+        near = [m for m in res.modes if abs(m.frequency / 19.0 - 1) < 0.02]
+        if near:
+            err.append(near[0].damping - 0.08)
+            inside.append(near[0].damping_interval[0] <= 0.08 <= near[0].damping_interval[1])
+    return np.array(err), np.array(inside)
+
+
+def test_block_rows_keep_a_well_damped_mode_within_tolerance():
+    """The short Hankel of block_rows: damping within 0.015 and covered in >= 80 %."""
+
+    def rule(freq, zeta):  # the lowest mode the diagram admits (damping < 0.2)
+        return block_rows(1 / DT, min(f for f, z in zip(freq, zeta, strict=True) if z < 0.2), 6, 30)
+
+    err, inside = _damping_errors(rule)
+    assert np.sum((np.abs(err) <= 0.015) & inside) >= 0.8 * 12, err  # a miss counts as a failure
+    # spread of the estimate: about the bound sqrt(zeta / (omega T)) of a single mode
+    # (0.0047 here), where a Hankel spanning far past the mode's decay is not
+    assert np.sqrt(np.mean(err**2)) < 2.5 * np.sqrt(0.08 / (2 * np.pi * 19.0 * 30.0))
+
+
+def test_block_rows_bounds():
+    for rate, f, r, n in [(200.0, 18.6, 6, 30), (200.0, 2.0, 6, 30), (1000.0, 5.0, 2, 40)]:
+        s = block_rows(rate, f, r, n)
+        assert s * r >= 2 * n and (2 * s) / rate >= 1 / f - 1e-12 - 2 / rate
+        assert s - 1 < max(rate / (2 * f), 2 * n / r)  # and no more
+    with pytest.raises(WingromError, match=r"^f_low:"):
+        block_rows(200.0, 0.0, 6, 30)
 
 
 def test_diagram_marks_the_poles_of_each_mode():

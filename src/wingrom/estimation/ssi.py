@@ -4,6 +4,8 @@
   samples that are present (NaN marks a lost or rejected sample: every product is
   averaged over the pairs where both samples exist, with the counts kept), summed per
   time block so that block-deleted estimates cost nothing extra;
+* :func:`block_rows` - the number of block rows of the Hankel matrix for a record: as
+  few as represent the lowest mode of interest and the model orders;
 * :func:`ssi_cov` - block Hankel matrix of the covariances, its SVD, the poles at a range
   of model orders, the stabilisation diagram, automatic selection of the stable poles by
   clustering, and modal frequencies and damping ratios with confidence intervals.
@@ -46,6 +48,7 @@ __all__ = [
     "SSIMode",
     "SSIResult",
     "StabilityCriteria",
+    "block_rows",
     "output_covariances",
     "ssi_cov",
 ]
@@ -384,6 +387,54 @@ def _match(f0, z0, phi0, f, z, phi, crit_mac):
     if abs(f[j] - f0) / f0 > 0.05 or mac[j] < crit_mac:
         return -1
     return j
+
+
+def block_rows(rate: float, f_low: float, refs: int, max_order: int) -> int:
+    """Block rows ``s`` of the covariance Hankel matrix: the fewest that serve the modes.
+
+    The Hankel matrix holds the lags ``1 .. 2 s - 1``. A lag at which the correlations
+    of the modes have decayed carries only the estimation noise of the covariance, which
+    is about the same at every lag and enters the SVD with the same weight as the
+    signal; so ``s`` is as small as two needs allow: the lags span at least half a
+    period of the lowest mode of interest, ``s >= rate / (2 f_low)``, and the Hankel's
+    rank ``s * refs`` is at least twice the highest model order of the diagram.
+    Longer spans add variance to the damping of well-damped modes (a 19 Hz mode at
+    8 % damping from 30 s at 200 samples/s: standard deviation 0.015 with 44 block
+    rows, 0.006 with 10), with no gain for the lightly damped ones.
+
+    Parameters
+    ----------
+    rate : float
+        Sample rate (Hz).
+    f_low : float
+        Lowest frequency of the modes of interest (Hz).
+    refs : int
+        Number of reference channels (the Hankel's block columns).
+    max_order : int
+        Highest model order of the stabilisation diagram.
+
+    Returns
+    -------
+    int
+        The block rows, at least 2.
+
+    Raises
+    ------
+    WingromError
+        For a non-positive ``rate`` or ``f_low``, or ``refs`` or ``max_order`` below 1.
+
+    Examples
+    --------
+    >>> block_rows(200.0, 18.6, 6, 30)  # the rank bound: 6 x 10 = 2 x 30
+    10
+    >>> block_rows(200.0, 2.0, 6, 30)  # half a period of a 2 Hz mode
+    50
+    """
+    rate = positive_float(rate, "rate")
+    f_low = positive_float(f_low, "f_low")
+    refs = integer(refs, "refs", low=1)
+    max_order = integer(max_order, "max_order", low=1)
+    return max(2, int(np.ceil(rate / (2 * f_low))), int(np.ceil(2 * max_order / refs)))
 
 
 def ssi_cov(

@@ -28,7 +28,7 @@ import scipy.linalg as sla
 from .. import estimation as est
 from ..aero import gust
 from ..errors import EstimationError, FileFormatError
-from ..estimation.ssi import SSIResult, ssi_cov
+from ..estimation.ssi import SSIResult, block_rows, ssi_cov
 from ..files import write_text
 from ..reduction.dependent import reduce_dependent
 from .inputs import CameraFile, Tracks, WingFile, camera_pose, check_markers, undistort
@@ -36,6 +36,8 @@ from .inputs import CameraFile, Tracks, WingFile, camera_pose, check_markers, un
 #: Damping ratios above this are beyond what a record of tens of seconds resolves.
 DAMPING_MAX = 0.2
 Z95 = 1.959963984540054
+#: Model orders of the SSI stabilisation diagram.
+ORDERS = range(2, 31, 2)
 
 
 @dataclass
@@ -306,8 +308,10 @@ def identify_tracks(
     camera, reproj = camera_pose(cam, base, rest, rate)
     z = undistort(px, cam).reshape(N, -1)
     mm = model_modes(wf, airspeed, rho, f_max)
-    f1 = min([m["frequency_hz"] for m in mm] or [rate / 40])
-    lags = int(np.clip(np.ceil(2 * rate / f1), 20, 60))  # two periods of the slowest mode
+    refs = np.argsort(np.nanvar(z, axis=0))[::-1][: min(z.shape[1], 6)]
+    # the lowest model mode the SSI can resolve sets the Hankel's span
+    f1 = min([m["frequency_hz"] for m in mm if m["damping"] < DAMPING_MAX] or [rate / 40])
+    lags = block_rows(rate, f1, refs.size, ORDERS[-1])
     lags = max(min(lags, N // 26), 4)  # 12 jackknife blocks of at least two Hankel spans
     res = IdentifyResult()
     rows: list[dict[str, Any]] = []
@@ -327,8 +331,7 @@ def identify_tracks(
     }
     if "ssi" in methods:
         t1 = time.perf_counter()
-        refs = np.argsort(np.nanvar(z, axis=0))[::-1][: min(z.shape[1], 6)]
-        s = ssi_cov(z, 1.0 / rate, lags=lags, orders=range(2, 31, 2), f_max=f_max, refs=refs)
+        s = ssi_cov(z, 1.0 / rate, lags=lags, orders=ORDERS, f_max=f_max, refs=refs)
         numbers["ssi_seconds"] = time.perf_counter() - t1
         res.ssi = s
         for m in s.modes:
@@ -343,7 +346,7 @@ def identify_tracks(
             )
         numbers["ssi"] = {
             "lags": lags,
-            "orders": [2, 30],
+            "orders": [ORDERS[0], ORDERS[-1]],
             "blocks": s.blocks,
             "references": [int(i) for i in refs],
         }
