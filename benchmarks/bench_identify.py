@@ -37,9 +37,9 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from wingrom.aero import flutter
-from wingrom.estimation.ssi import ssi_cov
+from wingrom.estimation.ssi import block_rows, ssi_cov
 from wingrom.experiments import synthetic as syn
-from wingrom.experiments.identify import model_modes
+from wingrom.experiments.identify import DAMPING_MAX, ORDERS, model_modes
 from wingrom.experiments.inputs import load_camera, load_wing, undistort
 from wingrom.files import write_text
 
@@ -106,19 +106,17 @@ def _main() -> None:
             V = frac * vf
             mm = model_modes(wf, V, 1.225, 0.4 * RATE)
             light = [m for m in mm if m["frequency_hz"] < 30 and m["damping"] < 0.1]
-            f1 = mm[0]["frequency_hz"]
+            f1 = min(m["frequency_hz"] for m in mm if m["damping"] < DAMPING_MAX)
             for seed in range(a.seeds):
                 disp = syn.simulate_markers(wf, V, 1.225, a.duration, RATE, seed=seed)
                 px = syn.project(syn.camera(rate=RATE), DIST, wf.base()[None] + disp)
                 rng = np.random.default_rng(1000 + seed)
                 px = px + 0.05 * rng.standard_normal(px.shape)
                 z = undistort(px, cf).reshape(px.shape[0], -1)
-                lags = int(np.clip(np.ceil(2 * RATE / f1), 20, 60))
                 refs = np.argsort(np.nanvar(z, axis=0))[::-1][:6]
+                lags = block_rows(RATE, f1, refs.size, ORDERS[-1])
                 t0 = time.perf_counter()
-                ours = ssi_cov(
-                    z, 1 / RATE, lags=lags, orders=range(2, 31, 2), f_max=80.0, refs=refs
-                )
+                ours = ssi_cov(z, 1 / RATE, lags=lags, orders=ORDERS, f_max=80.0, refs=refs)
                 t_ours += time.perf_counter() - t0
                 t0 = time.perf_counter()
                 pf, px_ = _pyoma(z - z.mean(axis=0), lags, [m["frequency_hz"] for m in light])

@@ -2,6 +2,9 @@
 
 * :func:`rls` and :func:`identify` - recursive least squares with exponential
   forgetting on the reconstructed states, ``x[k+1] = Theta x[k]``;
+* :func:`instrumental_modes` - the same model by instrumental variables (the earlier
+  state as instrument), consistent where least squares on filtered states is not, with
+  block-jackknife standard deviations;
 * :func:`modal_parameters` - frequencies, damping ratios and their standard deviations
   (first-order perturbation of the eigenvalues);
 * :func:`flutter_margin` - the Zimmerman-Weissenburger margin of two coupled modes,
@@ -16,6 +19,7 @@ speed based on flight testing at subcritical speeds. J. Aircraft 1(4), 190-202.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from typing import Any
 
@@ -294,6 +298,98 @@ def identify(
     for th in res.history:
         modes.append(modal_parameters(th[:, :n], dt))
     return res, modes
+
+
+def instrumental_modes(x: Any, dt: float, *, blocks: int = 12) -> Modes:
+    """Modes of ``x[k+1] = Theta x[k]`` on filtered states by instrumental variables.
+
+    Least squares on filtered states is inconsistent: the filter's state error enters
+    the regressor ``x[k]`` and, through the gain-weighted innovations (not white when
+    the filter's model differs from the wing), the residual as well; it biases the
+    damping low (a 19 Hz mode at 8.3 % damping came out at 4.7 %). The earlier
+    filtered state ``x[k-1]`` is the instrument: correlated with ``x[k]``, and not with
+    the new information in ``x[k+1]``,
+    ``Theta = (sum x[k+1] x[k-1]^T) (sum x[k] x[k-1]^T)^{-1}``. The standard deviations
+    come from the delete-one-block jackknife over ``blocks`` contiguous time blocks (the
+    residual is coloured, so the white-noise formula of least squares would be too
+    narrow), each replicate's mode matched to the nearest eigenvalue.
+
+    Parameters
+    ----------
+    x : array_like, shape (N, n)
+        Filtered states.
+    dt : float
+        Sample time (s).
+    blocks : int
+        Jackknife blocks (at least 4).
+
+    Returns
+    -------
+    Modes
+        The oscillatory modes with jackknife standard deviations.
+
+    Raises
+    ------
+    WingromError
+        For a non-finite ``x``, ``dt <= 0`` or fewer than 4 blocks.
+    ShapeError
+        For a record too short for the blocks.
+    EstimationError
+        When the instrument's moment matrix is singular (states that never move).
+
+    References
+    ----------
+    Ljung and Soderstrom (1983) (instrumental variables); Efron and Stein (1981) for the
+    jackknife (see :mod:`wingrom.estimation.ssi`).
+
+    Examples
+    --------
+    >>> import scipy.linalg as sla
+    >>> w = 2 * np.pi * 3.0  # a 3 Hz mode with 5 % damping, sampled at 100 Hz
+    >>> Ad = sla.expm(np.array([[0.0, 1.0], [-w**2, -2 * 0.05 * w]]) * 0.01)
+    >>> rng = np.random.default_rng(0)
+    >>> x = np.zeros((4000, 2))
+    >>> for k in range(3999):
+    ...     x[k + 1] = Ad @ x[k] + rng.standard_normal(2)
+    >>> m = instrumental_modes(x, 0.01)
+    >>> bool(abs(m.frequency[0] - 3.0) < 0.05), bool(abs(m.damping[0] - 0.05) < 0.01)
+    (True, True)
+    """
+    x = real_matrix(x, "x")
+    dt = positive_float(dt, "dt")
+    blocks = integer(blocks, "blocks", low=4)
+    N, n = x.shape
+    if N < 2 + blocks * (n + 1):
+        raise ShapeError(f"x: {N} samples are too few for {blocks} blocks of {n} states")
+    Z, X, Y = x[:-2], x[1:-1], x[2:]
+    edges = np.linspace(0, Z.shape[0], blocks + 1).astype(int)
+    szx = np.stack([Z[a:b].T @ X[a:b] for a, b in itertools.pairwise(edges)])
+    szy = np.stack([Z[a:b].T @ Y[a:b] for a, b in itertools.pairwise(edges)])
+
+    def _theta(zx: np.ndarray, zy: np.ndarray) -> np.ndarray:
+        try:
+            return np.linalg.solve(zx, zy).T
+        except np.linalg.LinAlgError:
+            raise EstimationError(
+                "x: the instrument's moment matrix is singular (states that never move); "
+                "check the filter's states"
+            ) from None
+
+    full = modal_parameters(_theta(szx.sum(0), szy.sum(0)), dt)
+    lam = full.eigenvalues
+    reps = np.full((blocks, lam.size), np.nan + 0j)
+    for b in range(blocks):
+        rb = modal_parameters(_theta(szx.sum(0) - szx[b], szy.sum(0) - szy[b]), dt)
+        if rb.eigenvalues.size:
+            d = np.abs(lam[:, None] - rb.eigenvalues[None, :])
+            reps[b] = rb.eigenvalues[np.argmin(d, axis=1)]
+    f = np.abs(reps) / (2 * np.pi)
+    z = -reps.real / np.abs(reps)
+
+    def _jk(v: np.ndarray) -> np.ndarray:
+        return np.sqrt((blocks - 1) / blocks * np.sum((v - v.mean(axis=0)) ** 2, axis=0))
+
+    return Modes(full.frequency, full.damping, _jk(f), _jk(z), lam)
 
 
 def flutter_margin(lam1: complex, lam2: complex) -> float:

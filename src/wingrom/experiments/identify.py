@@ -7,8 +7,9 @@ Two routes on the same ``tracks.csv``:
   covariances; block-jackknife 95 % intervals);
 * ``two_step`` - the paper's two-step method: the Kalman filter of the reduced camera
   model of the wing file's wing (undistorted pixels, camera pose by ``solvePnP``), then
-  least squares of ``x[k+1] = Theta x[k]`` on the filtered states
-  (:func:`wingrom.estimation.identify`), with first-order 95 % intervals.
+  ``x[k+1] = Theta x[k]`` on the filtered states by instrumental variables
+  (:func:`wingrom.estimation.identification.instrumental_modes`; least squares there is
+  biased towards low damping), with block-jackknife 95 % intervals.
 
 The model's own eigenvalues at the run's airspeed are reported beside them; a model mode
 that the SSI does not resolve is listed as not identified.
@@ -24,10 +25,12 @@ from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
+from scipy import stats
 
 from .. import estimation as est
 from ..aero import gust
 from ..errors import EstimationError, FileFormatError
+from ..estimation.identification import instrumental_modes
 from ..estimation.ssi import SSIResult, block_rows, ssi_cov
 from ..files import write_text
 from ..reduction.dependent import reduce_dependent
@@ -35,7 +38,8 @@ from .inputs import CameraFile, Tracks, WingFile, camera_pose, check_markers, un
 
 #: Damping ratios above this are beyond what a record of tens of seconds resolves.
 DAMPING_MAX = 0.2
-Z95 = 1.959963984540054
+#: Jackknife blocks of the two-step intervals.
+BLOCKS = 12
 #: Model orders of the SSI stabilisation diagram.
 ORDERS = range(2, 31, 2)
 
@@ -163,7 +167,14 @@ def two_step(
     order: int = 12,
     noise_px: float = 0.1,
 ) -> list[dict[str, Any]]:
-    """The paper's two-step method on undistorted pixels: Kalman filter, then least squares.
+    """The paper's two-step method on undistorted pixels: Kalman filter, then the modes.
+
+    Step 2 fits ``x[k+1] = Theta x[k]`` to the filtered states with the earlier state as
+    instrument (:func:`~wingrom.estimation.identification.instrumental_modes`): the
+    filter's state error and its innovations, coloured where the wing file's model
+    differs from the wing, make plain least squares report too little damping. Modes
+    the filter's model places wrongly keep a bias the intervals do not cover: the
+    filtered states follow the model between measurements.
 
     The force intensity of the filter's process noise is scaled so that the model's
     stationary pixel variance equals the measured one (less the pixel noise): the
@@ -191,7 +202,8 @@ def two_step(
     Returns
     -------
     list of dict
-        ``frequency_hz, damping, damping_low, damping_high`` per oscillatory mode.
+        ``frequency_hz, damping, damping_low, damping_high`` per oscillatory mode (the
+        interval from the block jackknife, Student's t).
 
     References
     ----------
@@ -225,8 +237,8 @@ def two_step(
     else:
         xf = est.kalman_filter(model, z).x
     skip = min(int(camera.rate), xf.shape[0] // 4)
-    res, _ = est.identify(xf[skip:], dt, forgetting=1.0, every=xf.shape[0] - skip - 1)
-    md = est.modal_parameters(res.theta, dt, P=res.P, sigma2=res.sigma2)
+    md = instrumental_modes(xf[skip:], dt, blocks=BLOCKS)
+    t = stats.t.ppf(0.975, BLOCKS - 1)
     out = []
     for f, d, sd in zip(md.frequency, md.damping, md.damping_std, strict=True):
         if f < f_max and 0 < d < DAMPING_MAX:
@@ -234,8 +246,8 @@ def two_step(
                 {
                     "frequency_hz": float(f),
                     "damping": float(d),
-                    "damping_low": float(d - Z95 * sd),
-                    "damping_high": float(d + Z95 * sd),
+                    "damping_low": float(d - t * sd),
+                    "damping_high": float(d + t * sd),
                 }
             )
     return out
