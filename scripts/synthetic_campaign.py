@@ -84,7 +84,11 @@ def build(out: Path, duration: float, rate: float, fractions, stiffness, inertia
 
 
 def compare(doc: dict, truth: dict) -> dict:
-    """Per run: each true mode below 30 Hz with damping < 0.1 against the nearest SSI mode.
+    """Per run: each true mode below 30 Hz against the nearest identified mode.
+
+    The modes damped under 0.1 against SSI (``modes``) and the two-step method
+    (``two_step``); the more damped ones against SSI (``heavily_damped``: absent, or
+    whether the interval holds the truth).
 
     Parameters
     ----------
@@ -103,26 +107,33 @@ def compare(doc: dict, truth: dict) -> dict:
     >>> callable(compare)
     True
     """
-    rep = {"modes": [], "flutter": {}}
+    rep = {"modes": [], "two_step": [], "heavily_damped": [], "flutter": {}}
+
+    def _row(p: dict, m: dict, method: str) -> dict:
+        ms = [x for x in p["modes"] if x["method"] == method]
+        near = [x for x in ms if abs(x["frequency_hz"] / m["frequency_hz"] - 1) < 0.05]
+        row = {"run": p["run"], "true_f": m["frequency_hz"], "true_z": m["damping"]}
+        if near:
+            x = min(near, key=lambda x: abs(x["frequency_hz"] - m["frequency_hz"]))
+            lo, hi = x["damping_interval"]
+            row.update(
+                f=x["frequency_hz"],
+                z=x["damping"],
+                f_err_pct=100 * (x["frequency_hz"] / m["frequency_hz"] - 1),
+                z_err=x["damping"] - m["damping"],
+                inside=bool(lo <= m["damping"] <= hi),
+            )
+        return row
+
     for p in doc["points"]:
-        t = truth["runs"][p["run"]]
-        for m in t["modes"]:
-            if m["frequency_hz"] >= 30 or m["damping"] >= 0.1:
+        for m in truth["runs"][p["run"]]["modes"]:
+            if m["frequency_hz"] >= 30:
                 continue
-            ssi = [x for x in p["modes"] if x["method"] == "ssi"]
-            near = [x for x in ssi if abs(x["frequency_hz"] / m["frequency_hz"] - 1) < 0.05]
-            row = {"run": p["run"], "true_f": m["frequency_hz"], "true_z": m["damping"]}
-            if near:
-                x = min(near, key=lambda x: abs(x["frequency_hz"] - m["frequency_hz"]))
-                lo, hi = x["damping_interval"]
-                row.update(
-                    f=x["frequency_hz"],
-                    z=x["damping"],
-                    f_err_pct=100 * (x["frequency_hz"] / m["frequency_hz"] - 1),
-                    z_err=x["damping"] - m["damping"],
-                    inside=bool(lo <= m["damping"] <= hi),
-                )
-            rep["modes"].append(row)
+            if m["damping"] < 0.1:
+                rep["modes"].append(_row(p, m, "ssi"))
+                rep["two_step"].append(_row(p, m, "two_step"))
+            else:  # to be reported as not identified, or with an interval that holds it
+                rep["heavily_damped"].append(_row(p, m, "ssi"))
     vf = truth["flutter_speed"]
     for k, v in doc["flutter"]["by_method"].items():
         s = v.get("speed")

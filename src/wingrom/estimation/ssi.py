@@ -345,10 +345,28 @@ def _leading_svd(H: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
     return U, S
 
 
-def _poles(U: np.ndarray, S: np.ndarray, m: int, n: int, dt: float):
+def _shift(U: np.ndarray, S: np.ndarray, m: int, n_max: int) -> tuple:
+    """The observability matrix of the highest order and the QR of its upper part.
+
+    The first ``n`` columns of ``O[:-m] = Q R`` are ``Q[:, :n] R[:n, :n]``, so the
+    shift-invariance least squares of every lower order is a triangular solve.
+    """
+    O = U[:, :n_max] * np.sqrt(S[:n_max])
+    if O.shape[0] - m < n_max:
+        return O, None, None
+    Q, R = np.linalg.qr(O[:-m])
+    return O, R, Q.T @ O[m:]
+
+
+def _poles(sh: tuple, m: int, n: int, dt: float):
     """Continuous eigenvalues and channel mode shapes of the order-``n`` realisation."""
-    O = U[:, :n] * np.sqrt(S[:n])
-    A = np.linalg.lstsq(O[:-m], O[m:], rcond=None)[0]
+    O, R, QtD = sh
+    d = None if R is None else np.abs(np.diag(R)[:n])
+    if d is not None and d.min() > 1e-12 * d.max():
+        A = sla.solve_triangular(R[:n, :n], QtD[:n, :n])
+    else:  # too few rows or rank-deficient: the minimum-norm solution
+        A = np.linalg.lstsq(O[:-m, :n], O[m:, :n], rcond=None)[0]
+    O = O[:, :n]
     mu, X = np.linalg.eig(A)
     keep = (mu.imag > 0) & (np.abs(mu) > 0)
     mu, X = mu[keep], X[:, keep]
@@ -368,10 +386,10 @@ def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.abs(a.conj().T @ b) ** 2
 
 
-def _all_poles(U, S, m, orders, dt, f_max):
+def _all_poles(sh, m, orders, dt, f_max):
     out = []
     for n in orders:
-        f, z, phi = _poles(U, S, m, n, dt)
+        f, z, phi = _poles(sh, m, n, dt)
         ok = (f < f_max) & (f > 0)
         out.append((f[ok], z[ok], phi[:, ok]))
     return out
@@ -532,7 +550,7 @@ def ssi_cov(
     f_max = 0.45 / dt if f_max is None else positive_float(f_max, "f_max")
     cov = output_covariances(y, 2 * s, blocks=blocks)
     U, S = _leading_svd(_hankel(cov.R(), s, refs), orders[-1] + 1)
-    poles = _all_poles(U, S, m, orders, dt, f_max)
+    poles = _all_poles(_shift(U, S, m, orders[-1]), m, orders, dt, f_max)
 
     # stabilisation: each pole against the nearest pole one order lower
     rows = []  # (order index, pole index, stable)
@@ -561,12 +579,13 @@ def ssi_cov(
     reps = np.full((len(clusters), blocks, 2), np.nan)
     for b in range(blocks):
         Ub, Sb = _leading_svd(_hankel(cov.R(leave_out=b), s, refs), orders[-1] + 1)
+        shb = _shift(Ub, Sb, m, orders[-1])
         pb = {}
         for c, members in enumerate(clusters):
             vals = []
             for io, j in members.items():
                 if io not in pb:
-                    pb[io] = _poles(Ub, Sb, m, orders[io], dt)
+                    pb[io] = _poles(shb, m, orders[io], dt)
                 f0, z0, phi0 = (a[..., j] for a in poles[io])
                 k = _match(f0, z0, phi0, *pb[io], 0.5)
                 if k >= 0:
