@@ -8,7 +8,7 @@ speed under random forces and moments, rendered at 640 x 480 with sensor noise 1
 levels, written as Motion-JPEG AVI with their INIT.csv, then ``wingrom campaign`` runs on them and
 ``truth.json`` records the true eigenvalues and flutter speed with the errors.
 
-    python scripts/synthetic_campaign.py OUT [--duration 30] [--rate 200]
+    python scripts/synthetic_campaign.py OUT [--duration 30] [--rate 200] [--seed 0]
 """
 
 from __future__ import annotations
@@ -166,9 +166,10 @@ def cli() -> None:
     ap.add_argument("--stiffness", type=float, default=1.06)
     ap.add_argument("--inertia", type=float, default=0.97)
     ap.add_argument("--scheduler", default="none")
+    ap.add_argument("--seed", type=int, default=0, help="first seed of forces and noise")
     a = ap.parse_args()
     wing, cam, runs, truth = build(
-        a.out / "data", a.duration, a.rate, a.fractions, a.stiffness, a.inertia
+        a.out / "data", a.duration, a.rate, a.fractions, a.stiffness, a.inertia, seed=a.seed
     )
     t0 = time.perf_counter()
     code = wingrom(
