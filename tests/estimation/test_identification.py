@@ -7,7 +7,7 @@ import pytest
 import scipy.linalg as sla
 
 from wingrom.errors import EstimationError, ShapeError
-from wingrom.estimation.identification import identify, instrumental_modes, modal_parameters
+from wingrom.estimation.identification import instrumental_modes, modal_parameters
 
 DT = 1 / 200
 FREQ, ZETA = (19.0, 40.0), (0.08, 0.03)
@@ -51,8 +51,8 @@ def test_states_with_errors_least_squares_biased_instrument_not():
     ls_err, iv_err, covered = [], [], 0
     for seed in range(10):
         x = _states(seed)
-        res, _ = identify(x, DT, forgetting=1.0, every=x.shape[0] - 1)
-        ls_err.append(_near(modal_parameters(res.theta[:, :4], DT), 19.0)[1] - 0.08)
+        theta = np.linalg.lstsq(x[:-1], x[1:], rcond=None)[0].T  # batch least squares
+        ls_err.append(_near(modal_parameters(theta, DT), 19.0)[1] - 0.08)
         f, z, sd = _near(instrumental_modes(x, DT), 19.0)
         assert abs(f / 19.0 - 1) < 0.02
         iv_err.append(z - 0.08)
