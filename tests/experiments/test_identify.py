@@ -52,7 +52,12 @@ def test_identify_finds_the_light_modes_within_two_percent(run, tmp_path):
         near = [r for r in ssi if abs(float(r["frequency_hz"]) / m["frequency_hz"] - 1) < 0.02]
         assert near, (m, ssi)
         assert abs(float(near[0]["damping"]) - m["damping"]) < 0.015
-    assert any(r["method"] == "two_step" for r in rows)
+    two = [r for r in rows if r["method"] == "two_step"]
+    for m in light:  # the two-step method on the same tracks, its interval holding the truth
+        near = [r for r in two if abs(float(r["frequency_hz"]) / m["frequency_hz"] - 1) < 0.02]
+        assert near, (m, two)
+        assert abs(float(near[0]["damping"]) - m["damping"]) < 0.015
+        assert float(near[0]["damping_low"]) <= m["damping"] <= float(near[0]["damping_high"])
 
 
 def test_tracks_with_markers_not_in_the_wing_file(run, tmp_path, capsys):
