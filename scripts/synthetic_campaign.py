@@ -8,7 +8,7 @@ speed under random forces and moments, rendered at 640 x 480 with sensor noise 1
 levels, written as Motion-JPEG AVI with their INIT.csv, then ``wingrom campaign`` runs on them and
 ``truth.json`` records the true eigenvalues and flutter speed with the errors.
 
-    python scripts/synthetic_campaign.py OUT [--duration 30] [--rate 200]
+    python scripts/synthetic_campaign.py OUT [--duration 30] [--rate 200] [--seed 0]
 """
 
 from __future__ import annotations
@@ -84,7 +84,11 @@ def build(out: Path, duration: float, rate: float, fractions, stiffness, inertia
 
 
 def compare(doc: dict, truth: dict) -> dict:
-    """Per run: each true mode below 30 Hz with damping < 0.1 against the nearest SSI mode.
+    """Per run: each true mode below 30 Hz against the nearest identified mode.
+
+    The modes damped under 0.1 against SSI (``modes``) and the two-step method
+    (``two_step``); the more damped ones against SSI (``heavily_damped``: absent, or
+    whether the interval holds the truth).
 
     Parameters
     ----------
@@ -103,26 +107,33 @@ def compare(doc: dict, truth: dict) -> dict:
     >>> callable(compare)
     True
     """
-    rep = {"modes": [], "flutter": {}}
+    rep = {"modes": [], "two_step": [], "heavily_damped": [], "flutter": {}}
+
+    def _row(p: dict, m: dict, method: str) -> dict:
+        ms = [x for x in p["modes"] if x["method"] == method]
+        near = [x for x in ms if abs(x["frequency_hz"] / m["frequency_hz"] - 1) < 0.05]
+        row = {"run": p["run"], "true_f": m["frequency_hz"], "true_z": m["damping"]}
+        if near:
+            x = min(near, key=lambda x: abs(x["frequency_hz"] - m["frequency_hz"]))
+            lo, hi = x["damping_interval"]
+            row.update(
+                f=x["frequency_hz"],
+                z=x["damping"],
+                f_err_pct=100 * (x["frequency_hz"] / m["frequency_hz"] - 1),
+                z_err=x["damping"] - m["damping"],
+                inside=bool(lo <= m["damping"] <= hi),
+            )
+        return row
+
     for p in doc["points"]:
-        t = truth["runs"][p["run"]]
-        for m in t["modes"]:
-            if m["frequency_hz"] >= 30 or m["damping"] >= 0.1:
+        for m in truth["runs"][p["run"]]["modes"]:
+            if m["frequency_hz"] >= 30:
                 continue
-            ssi = [x for x in p["modes"] if x["method"] == "ssi"]
-            near = [x for x in ssi if abs(x["frequency_hz"] / m["frequency_hz"] - 1) < 0.05]
-            row = {"run": p["run"], "true_f": m["frequency_hz"], "true_z": m["damping"]}
-            if near:
-                x = min(near, key=lambda x: abs(x["frequency_hz"] - m["frequency_hz"]))
-                lo, hi = x["damping_interval"]
-                row.update(
-                    f=x["frequency_hz"],
-                    z=x["damping"],
-                    f_err_pct=100 * (x["frequency_hz"] / m["frequency_hz"] - 1),
-                    z_err=x["damping"] - m["damping"],
-                    inside=bool(lo <= m["damping"] <= hi),
-                )
-            rep["modes"].append(row)
+            if m["damping"] < 0.1:
+                rep["modes"].append(_row(p, m, "ssi"))
+                rep["two_step"].append(_row(p, m, "two_step"))
+            else:  # to be reported as not identified, or with an interval that holds it
+                rep["heavily_damped"].append(_row(p, m, "ssi"))
     vf = truth["flutter_speed"]
     for k, v in doc["flutter"]["by_method"].items():
         s = v.get("speed")
@@ -155,9 +166,10 @@ def cli() -> None:
     ap.add_argument("--stiffness", type=float, default=1.06)
     ap.add_argument("--inertia", type=float, default=0.97)
     ap.add_argument("--scheduler", default="none")
+    ap.add_argument("--seed", type=int, default=0, help="first seed of forces and noise")
     a = ap.parse_args()
     wing, cam, runs, truth = build(
-        a.out / "data", a.duration, a.rate, a.fractions, a.stiffness, a.inertia
+        a.out / "data", a.duration, a.rate, a.fractions, a.stiffness, a.inertia, seed=a.seed
     )
     t0 = time.perf_counter()
     code = wingrom(

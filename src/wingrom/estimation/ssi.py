@@ -4,6 +4,8 @@
   samples that are present (NaN marks a lost or rejected sample: every product is
   averaged over the pairs where both samples exist, with the counts kept), summed per
   time block so that block-deleted estimates cost nothing extra;
+* :func:`block_rows` - the number of block rows of the Hankel matrix for a record: as
+  few as represent the lowest mode of interest and the model orders;
 * :func:`ssi_cov` - block Hankel matrix of the covariances, its SVD, the poles at a range
   of model orders, the stabilisation diagram, automatic selection of the stable poles by
   clustering, and modal frequencies and damping ratios with confidence intervals.
@@ -46,6 +48,7 @@ __all__ = [
     "SSIMode",
     "SSIResult",
     "StabilityCriteria",
+    "block_rows",
     "output_covariances",
     "ssi_cov",
 ]
@@ -342,10 +345,28 @@ def _leading_svd(H: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
     return U, S
 
 
-def _poles(U: np.ndarray, S: np.ndarray, m: int, n: int, dt: float):
+def _shift(U: np.ndarray, S: np.ndarray, m: int, n_max: int) -> tuple:
+    """The observability matrix of the highest order and the QR of its upper part.
+
+    The first ``n`` columns of ``O[:-m] = Q R`` are ``Q[:, :n] R[:n, :n]``, so the
+    shift-invariance least squares of every lower order is a triangular solve.
+    """
+    O = U[:, :n_max] * np.sqrt(S[:n_max])
+    if O.shape[0] - m < n_max:
+        return O, None, None
+    Q, R = np.linalg.qr(O[:-m])
+    return O, R, Q.T @ O[m:]
+
+
+def _poles(sh: tuple, m: int, n: int, dt: float):
     """Continuous eigenvalues and channel mode shapes of the order-``n`` realisation."""
-    O = U[:, :n] * np.sqrt(S[:n])
-    A = np.linalg.lstsq(O[:-m], O[m:], rcond=None)[0]
+    O, R, QtD = sh
+    d = None if R is None else np.abs(np.diag(R)[:n])
+    if d is not None and d.min() > 1e-12 * d.max():
+        A = sla.solve_triangular(R[:n, :n], QtD[:n, :n])
+    else:  # too few rows or rank-deficient: the minimum-norm solution
+        A = np.linalg.lstsq(O[:-m, :n], O[m:, :n], rcond=None)[0]
+    O = O[:, :n]
     mu, X = np.linalg.eig(A)
     keep = (mu.imag > 0) & (np.abs(mu) > 0)
     mu, X = mu[keep], X[:, keep]
@@ -365,10 +386,10 @@ def _mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.abs(a.conj().T @ b) ** 2
 
 
-def _all_poles(U, S, m, orders, dt, f_max):
+def _all_poles(sh, m, orders, dt, f_max):
     out = []
     for n in orders:
-        f, z, phi = _poles(U, S, m, n, dt)
+        f, z, phi = _poles(sh, m, n, dt)
         ok = (f < f_max) & (f > 0)
         out.append((f[ok], z[ok], phi[:, ok]))
     return out
@@ -384,6 +405,54 @@ def _match(f0, z0, phi0, f, z, phi, crit_mac):
     if abs(f[j] - f0) / f0 > 0.05 or mac[j] < crit_mac:
         return -1
     return j
+
+
+def block_rows(rate: float, f_low: float, refs: int, max_order: int) -> int:
+    """Block rows ``s`` of the covariance Hankel matrix: the fewest that serve the modes.
+
+    The Hankel matrix holds the lags ``1 .. 2 s - 1``. A lag at which the correlations
+    of the modes have decayed carries only the estimation noise of the covariance, which
+    is about the same at every lag and enters the SVD with the same weight as the
+    signal; so ``s`` is as small as two needs allow: the lags span at least half a
+    period of the lowest mode of interest, ``s >= rate / (2 f_low)``, and the Hankel's
+    rank ``s * refs`` is at least twice the highest model order of the diagram.
+    Longer spans add variance to the damping of well-damped modes (a 19 Hz mode at
+    8 % damping from 30 s at 200 samples/s: standard deviation 0.015 with 44 block
+    rows, 0.006 with 10), with no gain for the lightly damped ones.
+
+    Parameters
+    ----------
+    rate : float
+        Sample rate (Hz).
+    f_low : float
+        Lowest frequency of the modes of interest (Hz).
+    refs : int
+        Number of reference channels (the Hankel's block columns).
+    max_order : int
+        Highest model order of the stabilisation diagram.
+
+    Returns
+    -------
+    int
+        The block rows, at least 2.
+
+    Raises
+    ------
+    WingromError
+        For a non-positive ``rate`` or ``f_low``, or ``refs`` or ``max_order`` below 1.
+
+    Examples
+    --------
+    >>> block_rows(200.0, 18.6, 6, 30)  # the rank bound: 6 x 10 = 2 x 30
+    10
+    >>> block_rows(200.0, 2.0, 6, 30)  # half a period of a 2 Hz mode
+    50
+    """
+    rate = positive_float(rate, "rate")
+    f_low = positive_float(f_low, "f_low")
+    refs = integer(refs, "refs", low=1)
+    max_order = integer(max_order, "max_order", low=1)
+    return max(2, int(np.ceil(rate / (2 * f_low))), int(np.ceil(2 * max_order / refs)))
 
 
 def ssi_cov(
@@ -481,7 +550,7 @@ def ssi_cov(
     f_max = 0.45 / dt if f_max is None else positive_float(f_max, "f_max")
     cov = output_covariances(y, 2 * s, blocks=blocks)
     U, S = _leading_svd(_hankel(cov.R(), s, refs), orders[-1] + 1)
-    poles = _all_poles(U, S, m, orders, dt, f_max)
+    poles = _all_poles(_shift(U, S, m, orders[-1]), m, orders, dt, f_max)
 
     # stabilisation: each pole against the nearest pole one order lower
     rows = []  # (order index, pole index, stable)
@@ -510,12 +579,13 @@ def ssi_cov(
     reps = np.full((len(clusters), blocks, 2), np.nan)
     for b in range(blocks):
         Ub, Sb = _leading_svd(_hankel(cov.R(leave_out=b), s, refs), orders[-1] + 1)
+        shb = _shift(Ub, Sb, m, orders[-1])
         pb = {}
         for c, members in enumerate(clusters):
             vals = []
             for io, j in members.items():
                 if io not in pb:
-                    pb[io] = _poles(Ub, Sb, m, orders[io], dt)
+                    pb[io] = _poles(shb, m, orders[io], dt)
                 f0, z0, phi0 = (a[..., j] for a in poles[io])
                 k = _match(f0, z0, phi0, *pb[io], 0.5)
                 if k >= 0:

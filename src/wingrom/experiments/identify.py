@@ -7,8 +7,9 @@ Two routes on the same ``tracks.csv``:
   covariances; block-jackknife 95 % intervals);
 * ``two_step`` - the paper's two-step method: the Kalman filter of the reduced camera
   model of the wing file's wing (undistorted pixels, camera pose by ``solvePnP``), then
-  least squares of ``x[k+1] = Theta x[k]`` on the filtered states
-  (:func:`wingrom.estimation.identify`), with first-order 95 % intervals.
+  ``x[k+1] = Theta x[k]`` on the filtered states by instrumental variables
+  (:func:`wingrom.estimation.identification.instrumental_modes`; least squares there is
+  biased towards low damping), with block-jackknife 95 % intervals.
 
 The model's own eigenvalues at the run's airspeed are reported beside them; a model mode
 that the SSI does not resolve is listed as not identified.
@@ -24,18 +25,23 @@ from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
+from scipy import stats
 
 from .. import estimation as est
 from ..aero import gust
 from ..errors import EstimationError, FileFormatError
-from ..estimation.ssi import SSIResult, ssi_cov
+from ..estimation.identification import instrumental_modes
+from ..estimation.ssi import SSIResult, block_rows, ssi_cov
 from ..files import write_text
 from ..reduction.dependent import reduce_dependent
 from .inputs import CameraFile, Tracks, WingFile, camera_pose, check_markers, undistort
 
 #: Damping ratios above this are beyond what a record of tens of seconds resolves.
 DAMPING_MAX = 0.2
-Z95 = 1.959963984540054
+#: Jackknife blocks of the two-step intervals.
+BLOCKS = 12
+#: Model orders of the SSI stabilisation diagram.
+ORDERS = range(2, 31, 2)
 
 
 @dataclass
@@ -161,7 +167,14 @@ def two_step(
     order: int = 12,
     noise_px: float = 0.1,
 ) -> list[dict[str, Any]]:
-    """The paper's two-step method on undistorted pixels: Kalman filter, then least squares.
+    """The paper's two-step method on undistorted pixels: Kalman filter, then the modes.
+
+    Step 2 fits ``x[k+1] = Theta x[k]`` to the filtered states with the earlier state as
+    instrument (:func:`~wingrom.estimation.identification.instrumental_modes`): the
+    filter's state error and its innovations, coloured where the wing file's model
+    differs from the wing, make plain least squares report too little damping. Modes
+    the filter's model places wrongly keep a bias the intervals do not cover: the
+    filtered states follow the model between measurements.
 
     The force intensity of the filter's process noise is scaled so that the model's
     stationary pixel variance equals the measured one (less the pixel noise): the
@@ -189,7 +202,8 @@ def two_step(
     Returns
     -------
     list of dict
-        ``frequency_hz, damping, damping_low, damping_high`` per oscillatory mode.
+        ``frequency_hz, damping, damping_low, damping_high`` per oscillatory mode (the
+        interval from the block jackknife, Student's t).
 
     References
     ----------
@@ -223,8 +237,8 @@ def two_step(
     else:
         xf = est.kalman_filter(model, z).x
     skip = min(int(camera.rate), xf.shape[0] // 4)
-    res, _ = est.identify(xf[skip:], dt, forgetting=1.0, every=xf.shape[0] - skip - 1)
-    md = est.modal_parameters(res.theta, dt, P=res.P, sigma2=res.sigma2)
+    md = instrumental_modes(xf[skip:], dt, blocks=BLOCKS)
+    t = stats.t.ppf(0.975, BLOCKS - 1)
     out = []
     for f, d, sd in zip(md.frequency, md.damping, md.damping_std, strict=True):
         if f < f_max and 0 < d < DAMPING_MAX:
@@ -232,8 +246,8 @@ def two_step(
                 {
                     "frequency_hz": float(f),
                     "damping": float(d),
-                    "damping_low": float(d - Z95 * sd),
-                    "damping_high": float(d + Z95 * sd),
+                    "damping_low": float(d - t * sd),
+                    "damping_high": float(d + t * sd),
                 }
             )
     return out
@@ -306,8 +320,10 @@ def identify_tracks(
     camera, reproj = camera_pose(cam, base, rest, rate)
     z = undistort(px, cam).reshape(N, -1)
     mm = model_modes(wf, airspeed, rho, f_max)
-    f1 = min([m["frequency_hz"] for m in mm] or [rate / 40])
-    lags = int(np.clip(np.ceil(2 * rate / f1), 20, 60))  # two periods of the slowest mode
+    refs = np.argsort(np.nanvar(z, axis=0))[::-1][: min(z.shape[1], 6)]
+    # the lowest model mode the SSI can resolve sets the Hankel's span
+    f1 = min([m["frequency_hz"] for m in mm if m["damping"] < DAMPING_MAX] or [rate / 40])
+    lags = block_rows(rate, f1, refs.size, ORDERS[-1])
     lags = max(min(lags, N // 26), 4)  # 12 jackknife blocks of at least two Hankel spans
     res = IdentifyResult()
     rows: list[dict[str, Any]] = []
@@ -327,8 +343,7 @@ def identify_tracks(
     }
     if "ssi" in methods:
         t1 = time.perf_counter()
-        refs = np.argsort(np.nanvar(z, axis=0))[::-1][: min(z.shape[1], 6)]
-        s = ssi_cov(z, 1.0 / rate, lags=lags, orders=range(2, 31, 2), f_max=f_max, refs=refs)
+        s = ssi_cov(z, 1.0 / rate, lags=lags, orders=ORDERS, f_max=f_max, refs=refs)
         numbers["ssi_seconds"] = time.perf_counter() - t1
         res.ssi = s
         for m in s.modes:
@@ -343,7 +358,7 @@ def identify_tracks(
             )
         numbers["ssi"] = {
             "lags": lags,
-            "orders": [2, 30],
+            "orders": [ORDERS[0], ORDERS[-1]],
             "blocks": s.blocks,
             "references": [int(i) for i in refs],
         }
