@@ -7,7 +7,7 @@ thread (threadpoolctl), so each peak RSS (``ru_maxrss``) is that tool's alone; t
 times exclude imports and file loading (reported apart). pyMOR is a benchmark-only
 extra (``pip install -e '.[bench]'``); without it its rows are ``null``.
 
-For rail_5177 and rail_20209 it also checks acceptance item 3 of issue 14: every order
+For rail_5177 and rail_20209 it also checks that every order
 1-50 of ``bt`` and ``mflmr`` (truncation and SPA) is stable, and the ``bt`` error at 200
 frequencies (sparse solves of the full model) is below twice the sum of the neglected
 HSVs (those the low-rank factors resolve). Writes benchmarks/results/large.json.
@@ -29,13 +29,39 @@ import resource
 import subprocess
 import sys
 import time
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
+from threadpoolctl import threadpool_info, threadpool_limits
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = Path(os.environ.get("WINGROM_SHARED", ROOT.parent / "shared")) / "benchmarks"
 OUT = ROOT / "benchmarks" / "results" / "large.json"
+
+
+def _meta() -> dict:
+    """Commit, date, command and machine (cores, BLAS libraries and threads) of this run."""
+    here = Path(__file__).resolve().parent
+    git = subprocess.run(
+        ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=False
+    )
+    with threadpool_limits(limits=1):
+        blas = [
+            {"library": i["internal_api"], "version": i.get("version"), "threads": i["num_threads"]}
+            for i in threadpool_info()
+        ]
+    return {
+        "commit": git.stdout.strip() or "unknown",
+        "date": datetime.now(UTC).isoformat(timespec="seconds"),
+        "command": " ".join(["python", f"benchmarks/{Path(__file__).name}", *sys.argv[1:]]),
+        "cores": os.cpu_count(),
+        "blas": blas,
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+    }
+
+
 MODELS = {
     "rail_1357": SHARED / "rail_1357.mat",
     "rail_5177": SHARED / "rail_5177.mat",
@@ -66,7 +92,7 @@ def _sigma_max(G: np.ndarray) -> np.ndarray:
 
 
 def _checks(sys, bals: dict) -> dict:
-    """Acceptance 3: stability of orders 1-50, bt error at 200 frequencies vs 2 x tail."""
+    """Stability of orders 1-50, and the bt error at 200 frequencies against 2 x the HSV tail."""
     w = np.logspace(-6, 4, 200)
     t = time.perf_counter()
     G = sys.freqresp(w)
@@ -145,7 +171,7 @@ def run_one(model: str, tool: str) -> dict:
 
 
 def run_checks(model: str) -> dict:
-    """Acceptance 3 on one model (a subprocess of its own)."""
+    """The stability and error-bound checks on one model (a subprocess of its own)."""
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=1):
@@ -245,8 +271,7 @@ def main() -> None:
     if "--no-checks" in sys.argv and OUT.is_file():  # keep the checks of the last full run
         checks = json.loads(OUT.read_text()).get("checks", [])
     result = {
-        "python": platform.python_version(),
-        "machine": platform.machine(),
+        **_meta(),
         "blas_threads": 1,
         "order": ORDER,
         "mflmr_band_rad_s": BAND,

@@ -25,19 +25,46 @@ import dataclasses
 import json
 import math
 import os
+import platform
+import subprocess
+import sys
 import tempfile
 import threading
 import time
+from datetime import UTC, datetime
 from pathlib import Path
 
 import psutil
-from threadpoolctl import threadpool_limits
+from threadpoolctl import threadpool_info, threadpool_limits
 
+from wingrom.files import write_text
 from wingrom.report import write_report
 from wingrom.study import StudyConfig, read_csv, run_study
 from wingrom.study.executor import open_executor
 
 OUT = Path(__file__).resolve().parent / "results" / "study.json"
+
+
+def _meta() -> dict:
+    """Commit, date, command and machine (cores, BLAS libraries and threads) of this run."""
+    here = Path(__file__).resolve().parent
+    git = subprocess.run(
+        ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=False
+    )
+    with threadpool_limits(limits=1):
+        blas = [
+            {"library": i["internal_api"], "version": i.get("version"), "threads": i["num_threads"]}
+            for i in threadpool_info()
+        ]
+    return {
+        "commit": git.stdout.strip() or "unknown",
+        "date": datetime.now(UTC).isoformat(timespec="seconds"),
+        "command": " ".join(["python", f"benchmarks/{Path(__file__).name}", *sys.argv[1:]]),
+        "cores": os.cpu_count(),
+        "blas": blas,
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+    }
 
 
 class _ChildCpu:
@@ -147,6 +174,7 @@ def main() -> None:
     t_serial, t_local = min(serial), min(local)
     reduce_s = sum(r["seconds"] for r in rows_s if r["seconds"] == r["seconds"])
     out = {
+        **_meta(),
         "subset": {
             "models": list(cfg.models),
             "methods": list(cfg.methods),
@@ -154,7 +182,6 @@ def main() -> None:
             "rows": len(rows_s),
             "full_default_study": args.orders_step == 1 and cfg.models == base.models,
         },
-        "cores": os.cpu_count(),
         "local_workers": cfg.jobs or os.cpu_count(),
         "serial_s": t_serial,
         "local_s": t_local,
@@ -176,7 +203,7 @@ def main() -> None:
         "load_average_1_5_15_before_and_after_each_run": load,
     }
     OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(out, indent=2))
+    write_text(OUT, json.dumps(out, indent=2) + "\n")
     print(json.dumps(out, indent=2))
     print(
         f"{len(rows_s)} reduced models: serial {t_serial:.1f} s ({cpu[0]:.1f} s CPU), local "

@@ -1,4 +1,4 @@
-"""The large sparse wing (issue 14, item 4): sparse flutter and the low-rank reduction.
+"""The large sparse wing: sparse flutter and the low-rank reduction.
 
 1. 40 sections (560 states): the flutter speed by the sparse path
    (:func:`wingrom.aero.flutter.sparse_flutter`, shift-invert eigenvalues near the lowest
@@ -27,17 +27,46 @@ Run: ``python benchmarks/bench_wing_large.py`` (about 5-10 minutes on this machi
 from __future__ import annotations
 
 import json
+import os
 import platform
+import subprocess
+import sys
 import time
 import warnings
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
+from threadpoolctl import threadpool_info, threadpool_limits
 
 from wingrom.lti import hz_to_rad
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results" / "wing_large.json"
+
+
+def _meta() -> dict:
+    """Commit, date, command and machine (cores, BLAS libraries and threads) of this run."""
+    here = Path(__file__).resolve().parent
+    git = subprocess.run(
+        ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=False
+    )
+    with threadpool_limits(limits=1):
+        blas = [
+            {"library": i["internal_api"], "version": i.get("version"), "threads": i["num_threads"]}
+            for i in threadpool_info()
+        ]
+    return {
+        "commit": git.stdout.strip() or "unknown",
+        "date": datetime.now(UTC).isoformat(timespec="seconds"),
+        "command": " ".join(["python", f"benchmarks/{Path(__file__).name}", *sys.argv[1:]]),
+        "cores": os.cpu_count(),
+        "blas": blas,
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+    }
+
+
 SPEEDS_40 = np.linspace(40.0, 100.0, 13)
 SPEEDS_500 = np.linspace(50.0, 90.0, 9)
 V_REDUCE = 40.0  # m/s, below flutter (68.8 m/s)
@@ -264,8 +293,7 @@ def main() -> None:
                 + f", {r['seconds']:.1f} s"
             )
     result = {
-        "machine": platform.platform(),
-        "date": time.strftime("%Y-%m-%d"),
+        **_meta(),
         "blas_threads": 1,
         "flutter_40": f40,
         "flutter_500": f500,
