@@ -84,3 +84,69 @@ def test_import_wingrom_does_not_load_matplotlib():
     env = {**os.environ, "PYTHONPATH": str(SRC)}
     done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+#: The library's packages whose every public class is part of the package's API, and for
+#: ``study`` the modules a user configures it through (its executor, ledger, plan, tasks and
+#: scenario are the experiments' machinery, reached through their own modules).
+_PACKAGE_MODULES = {
+    "lti": None,
+    "reduction": None,
+    "aero": None,
+    "estimation": None,
+    "vision": None,
+    "suppression": None,
+    "study": ("config", "results"),
+}
+
+
+def _public_classes(package: str, modules: tuple[str, ...] | None) -> list[tuple[str, str]]:
+    """``(module, class)`` of every public class defined in the package's public modules."""
+    import importlib
+    import inspect
+    import pkgutil
+
+    pkg = importlib.import_module(f"wingrom.{package}")
+    names = modules or [m.name for m in pkgutil.iter_modules(pkg.__path__)]
+    out = []
+    for name in names:
+        if name.startswith("_"):
+            continue
+        mod = importlib.import_module(f"wingrom.{package}.{name}")
+        listed = getattr(mod, "__all__", None)
+        for cls_name, obj in vars(mod).items():
+            if cls_name.startswith("_") or not inspect.isclass(obj):
+                continue
+            if obj.__module__ != mod.__name__ or (listed is not None and cls_name not in listed):
+                continue
+            out.append((name, cls_name))
+    return out
+
+
+@pytest.mark.parametrize("package", sorted(_PACKAGE_MODULES))
+def test_public_classes_import_from_their_package(package):
+    """``from wingrom.aero import Flap``: every public class is in its package's ``__all__``."""
+    import importlib
+
+    pkg = importlib.import_module(f"wingrom.{package}")
+    classes = _public_classes(package, _PACKAGE_MODULES[package])
+    assert classes, f"wingrom.{package} defines no public class"
+    missing = [f"{m}.{c}" for m, c in classes if c not in pkg.__all__]
+    assert not missing, f"wingrom.{package}.__all__ lacks: {', '.join(missing)}"
+    for module, cls in classes:
+        assert getattr(pkg, cls) is getattr(importlib.import_module(pkg.__name__ + "." + module), cls)
+
+
+@pytest.mark.parametrize("package", sorted(_PACKAGE_MODULES))
+def test_every_name_in_all_exists(package):
+    import importlib
+
+    pkg = importlib.import_module(f"wingrom.{package}")
+    assert [n for n in pkg.__all__ if not hasattr(pkg, n)] == []
+
+
+def test_flap_imports_from_aero():
+    from wingrom.aero import Flap
+    from wingrom.aero.flaps import Flap as FlapFromModule
+
+    assert Flap is FlapFromModule

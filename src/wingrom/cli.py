@@ -31,9 +31,9 @@ def _source(args: argparse.Namespace) -> str:
     return args.config or "the default config"
 
 
-def _working(msg: str) -> None:
+def _working(msg: str, quiet: bool = False) -> None:
     """Say what a long step does, on a terminal only (logs and pipes stay clean)."""
-    if _sys.stderr.isatty():
+    if not quiet and _sys.stderr.isatty():
         print(f"wingrom: {msg} ...", file=_sys.stderr, flush=True)
 
 
@@ -568,7 +568,7 @@ def _cmd_info(args: argparse.Namespace) -> int:
     from .lti.sparse import SparseStateSpace
 
     if isinstance(sys, SparseStateSpace):
-        return _info_sparse(sys, args.hsv)
+        return _info_sparse(sys, args.hsv, args.quiet)
     if sys.n == 0:
         print("no states: a static gain D; nothing to balance")
         return 0
@@ -577,7 +577,7 @@ def _cmd_info(args: argparse.Namespace) -> int:
     f = np.abs(p) / (2 * np.pi)
     print(f"pole magnitudes: {f.min():.4g} Hz ... {f.max():.4g} Hz")
     if sys.is_stable() and sys.ninputs and sys.noutputs:
-        _working(f"info: Gramian factors and Hankel singular values of {sys.n} states")
+        _working(f"info: Gramian factors and Hankel singular values of {sys.n} states", args.quiet)
         bal = Balancer(sys, "bt")
         k = min(args.hsv, bal.hsv.size)
         print(f"numerically minimal order: {bal.nmin}")
@@ -605,7 +605,7 @@ def _check_suppression_wing(cfg: Any, source: str) -> None:
         )
 
 
-def _info_sparse(sys: Any, hsv: int) -> int:
+def _info_sparse(sys: Any, hsv: int, quiet: bool = False) -> int:
     """``info`` of a large sparse model: the unstable search, then low-rank HSVs."""
     from .reduction import Balancer
     from .reduction.sparse_unstable import unstable_eigenvalues
@@ -622,7 +622,7 @@ def _info_sparse(sys: Any, hsv: int) -> int:
     if near.size:
         print(f"eigenvalues nearest 0: {' '.join(f'{z:.4g}' for z in near)}")
     if not lam.size and sys.ninputs and sys.noutputs:
-        _working(f"info: low-rank Gramian factors of {sys.n} states")
+        _working(f"info: low-rank Gramian factors of {sys.n} states", quiet)
         bal = Balancer(sys, "bt")
         k = min(hsv, bal.hsv.size)
         print(f"numerically minimal order (low-rank): {bal.nmin}")
@@ -654,7 +654,8 @@ def _cmd_suppress(args: argparse.Namespace) -> int:
         res = suppression.run(cfg, args.out)
         if cfg.suppression.vision:
             _working(
-                f"suppress: the loop fed by tracked pixels, {cfg.vision.vision_duration:g} s x 3"
+                f"suppress: the loop fed by tracked pixels, {cfg.vision.vision_duration:g} s x 3",
+                args.quiet,
             )
             res = vision_loop.run_vision(cfg, res, args.out)
         write_suppression_report(res, args.out)
@@ -663,6 +664,8 @@ def _cmd_suppress(args: argparse.Namespace) -> int:
         if since_export is not None:
             outdir.record(export_dir, since_export)
     s = res.summary
+    if args.quiet:
+        return 0
     print(
         f"open-loop flutter {s['open_loop_flutter_speed']:.2f} m/s, closed-loop "
         f"{s['closed_loop_flutter_speed'] or float('inf'):.2f} m/s; wrote {args.out}"
@@ -724,7 +727,7 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     if not np.isfinite(args.square_mm) or args.square_mm <= 0:
         raise WingromError(f"--square-mm: must be a positive length in mm, got {args.square_mm}")
     images = read_images(args.images, "--images")
-    _working(f"finding the {args.board} board in {len(images)} images")
+    _working(f"finding the {args.board} board in {len(images)} images", args.quiet)
     cal = calibrate(images, board, args.square_mm / 1000.0, source=f"--images {args.images}")
     cam = cal.camera
     text = cam.to_toml(extra={"rms_px": cal.rms_px, "images_used": len(cal.used)})
@@ -750,6 +753,7 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
+QUIET_HELP = "no progress messages and no summary (errors still go to stderr)"
 FORCE_HELP = "write into an --out folder that holds files wingrom did not write (kept)"
 _TRACKER_NAMES = "{tracker names}"
 
@@ -771,12 +775,13 @@ class _TrackerHelp(argparse.HelpFormatter):
 
 
 def parser() -> argparse.ArgumentParser:
-    """The argument parser of ``wingrom`` with its five sub-commands.
+    """The argument parser of ``wingrom`` and its sub-commands.
 
     Returns
     -------
     argparse.ArgumentParser
-        ``study``, ``estimate``, ``reduce``, ``flutter`` and ``info``; each sets ``func``.
+        ``study``, ``envelope``, ``estimate``, ``track``, ``identify``, ``campaign``,
+        ``reduce``, ``flutter``, ``suppress``, ``calibrate`` and ``info``; each sets ``func``.
 
     Examples
     --------
@@ -791,7 +796,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--version", action="version", version=f"wingrom {_version()}", help="print the version"
     )
-    sub = p.add_subparsers(dest="command", required=True)
+    sub = p.add_subparsers(
+        dest="command", required=True, help="the command (wingrom COMMAND --help: its flags)"
+    )
 
     s = sub.add_parser("study", help="run the paper's comparison study and write the report")
     s.add_argument("--config", help="TOML file (see --print-config)")
@@ -801,7 +808,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--print-config", action="store_true", help="print the default config (every section)"
     )
-    s.add_argument("--quiet", action="store_true", help="no progress bars or summary")
+    s.add_argument("--quiet", action="store_true", help=QUIET_HELP)
     s.add_argument("--force", action="store_true", help=FORCE_HELP)
     s.add_argument(
         "--scheduler",
@@ -823,7 +830,7 @@ def parser() -> argparse.ArgumentParser:
     _add_wing_flag(v)
     v.add_argument("--out", default="out", help="output directory (default out/)")
     v.add_argument("--scheduler", metavar="none|local|tcp://HOST:PORT", help="as for study")
-    v.add_argument("--quiet", action="store_true")
+    v.add_argument("--quiet", action="store_true", help=QUIET_HELP)
     v.add_argument("--force", action="store_true", help=FORCE_HELP)
     v.set_defaults(func=_cmd_envelope)
 
@@ -831,7 +838,7 @@ def parser() -> argparse.ArgumentParser:
     e.add_argument("--config", help="TOML file (see wingrom study --print-config)")
     _add_wing_flag(e)
     e.add_argument("--out", default="out", help="output directory (default out/)")
-    e.add_argument("--quiet", action="store_true")
+    e.add_argument("--quiet", action="store_true", help=QUIET_HELP)
     e.add_argument("--force", action="store_true", help=FORCE_HELP)
     e.set_defaults(func=_cmd_estimate)
 
@@ -858,7 +865,7 @@ def parser() -> argparse.ArgumentParser:
     _add_wing_flag(k)
     k.add_argument("--quick", action="store_true", help="with --render: a 1.5 s record")
     k.add_argument("--out", default="out", help="output directory (default out/)")
-    k.add_argument("--quiet", action="store_true")
+    k.add_argument("--quiet", action="store_true", help=QUIET_HELP)
     k.add_argument("--force", action="store_true", help=FORCE_HELP)
     k.set_defaults(func=_cmd_track)
 
@@ -870,7 +877,7 @@ def parser() -> argparse.ArgumentParser:
     d.add_argument("--rho", type=float, default=1.225, help="air density (kg/m^3)")
     d.add_argument("--rate", type=float, default=None, help="frame rate (default the camera's)")
     d.add_argument("--out", default="out", help="output directory (default out/)")
-    d.add_argument("--quiet", action="store_true")
+    d.add_argument("--quiet", action="store_true", help=QUIET_HELP)
     d.add_argument("--force", action="store_true", help=FORCE_HELP)
     d.set_defaults(func=_cmd_identify)
 
@@ -883,21 +890,34 @@ def parser() -> argparse.ArgumentParser:
         "--scheduler", default="local", metavar="none|local|tcp://HOST:PORT", help="as for study"
     )
     c.add_argument("--resume", action="store_true", help="keep the finished runs in --out")
-    c.add_argument("--quiet", action="store_true")
+    c.add_argument("--quiet", action="store_true", help=QUIET_HELP)
     c.add_argument("--force", action="store_true", help=FORCE_HELP)
     c.set_defaults(func=_cmd_campaign)
 
     r = sub.add_parser("reduce", help="reduce a model file (.npz / .mat / MatrixMarket folder)")
-    r.add_argument("model")
-    r.add_argument("--order", type=int, required=True)
+    r.add_argument("model", help="model file: .npz, .mat or a folder of MatrixMarket files")
+    r.add_argument("--order", type=int, required=True, help="order of the reduced model")
     r.add_argument(
         "--method",
         default="mflmr",
         metavar="METHOD",
         help="one of " + ", ".join(m for m, i in METHODS.items() if i.kind != "snapshot"),
     )
-    r.add_argument("--band-hz", type=float, nargs=2, default=(0.0, 150.0), metavar=("LO", "HI"))
-    r.add_argument("--elimination", default="spa", choices=list(ELIMINATIONS))
+    r.add_argument(
+        "--band-hz",
+        type=float,
+        nargs=2,
+        default=(0.0, 150.0),
+        metavar=("LO", "HI"),
+        help="frequency band of a band-limited method, in Hz (default 0 150)",
+    )
+    r.add_argument(
+        "--elimination",
+        default="spa",
+        choices=list(ELIMINATIONS),
+        help="how the discarded states go: truncate, or spa (singular perturbation: the "
+        "steady-state gain kept); default spa",
+    )
     r.add_argument(
         "--solver",
         default="auto",
@@ -912,14 +932,18 @@ def parser() -> argparse.ArgumentParser:
         "folder of MatrixMarket files is always sparse",
     )
     r.add_argument("--out", required=True, help="output .npz or .mat")
-    r.add_argument("--quiet", action="store_true")
+    r.add_argument("--quiet", action="store_true", help=QUIET_HELP)
     r.set_defaults(func=_cmd_reduce)
 
     f = sub.add_parser("flutter", help="flutter and divergence speed of the configured wing")
-    f.add_argument("--config")
+    f.add_argument("--config", help="TOML file (see wingrom study --print-config)")
     _add_wing_flag(f)
-    f.add_argument("--vmin", type=float, default=2.0)
-    f.add_argument("--vmax", type=float, default=150.0)
+    f.add_argument(
+        "--vmin", type=float, default=2.0, help="lowest airspeed of the sweep, m/s (default 2)"
+    )
+    f.add_argument(
+        "--vmax", type=float, default=150.0, help="highest airspeed of the sweep, m/s (default 150)"
+    )
     f.add_argument(
         "--points", type=int, default=None, help="airspeeds swept (default 300; 60 with pk)"
     )
@@ -934,7 +958,7 @@ def parser() -> argparse.ArgumentParser:
         "Theodorsen's exact C(k) on every strip",
     )
     f.add_argument("--out", help="directory for the V-g figure")
-    f.add_argument("--quiet", action="store_true")
+    f.add_argument("--quiet", action="store_true", help=QUIET_HELP)
     f.add_argument("--force", action="store_true", help=FORCE_HELP)
     f.set_defaults(func=_cmd_flutter)
 
@@ -959,6 +983,7 @@ def parser() -> argparse.ArgumentParser:
         help="also write the controllers as C99 and .mat: the flutter controller in DIR, "
         "the scheduled one of each analysed airspeed in DIR/V_<m/s> ([suppression] export)",
     )
+    sp.add_argument("--quiet", action="store_true", help=QUIET_HELP)
     sp.add_argument("--force", action="store_true", help=FORCE_HELP)
     sp.set_defaults(func=_cmd_suppress)
 
@@ -974,12 +999,15 @@ def parser() -> argparse.ArgumentParser:
     )
     c.add_argument("--out", required=True, metavar="FILE", help="camera file to write (TOML)")
     c.add_argument("--force", action="store_true", help="replace an existing --out file")
-    c.add_argument("--quiet", action="store_true", help="no summary")
+    c.add_argument("--quiet", action="store_true", help=QUIET_HELP)
     c.set_defaults(func=_cmd_calibrate)
 
     i = sub.add_parser("info", help="sizes, stability and Hankel singular values of a model")
-    i.add_argument("model")
+    i.add_argument("model", help="model file: .npz, .mat or a folder of MatrixMarket files")
     i.add_argument("--hsv", type=int, default=10, help="how many HSVs to print")
+    i.add_argument(
+        "--quiet", action="store_true", help="no progress messages (the description is printed)"
+    )
     i.set_defaults(func=_cmd_info)
     return p
 

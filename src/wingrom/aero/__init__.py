@@ -27,9 +27,11 @@ Examples
 """
 
 from . import gust
+from .flaps import Actuator, Flap
 from .flutter import FlutterResult, flutter, sparse_flutter
 from .hinge import FlapDOF
 from .hinged import HingedFlap
+from .pk import VgResult
 from .presets import PRESETS, WingSpec, build_wing
 from .rfa import RationalLags, fit_lags
 from .section import TypicalSection
@@ -41,12 +43,15 @@ __all__ = [
     "JONES",
     "PRESETS",
     "QUASI_STEADY",
+    "Actuator",
+    "Flap",
     "FlapDOF",
     "FlutterResult",
     "HingedFlap",
     "Marker",
     "RationalLags",
     "TypicalSection",
+    "VgResult",
     "Wagner",
     "Wing",
     "WingSpec",

@@ -41,16 +41,19 @@ from .kalman import (
     nis_band,
     rts_smoother,
 )
-from .ssi import SSIMode, SSIResult, ssi_cov
+from .ssi import Covariances, Diagram, SSIMode, SSIResult, StabilityCriteria, ssi_cov
 
 __all__ = [
     "Camera",
+    "Covariances",
+    "Diagram",
     "DiscreteModel",
     "FilterResult",
     "Modes",
     "RLSResult",
     "SSIMode",
     "SSIResult",
+    "StabilityCriteria",
     "SteadyStateFilter",
     "camera_model",
     "check_image_size",

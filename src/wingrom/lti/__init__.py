@@ -24,7 +24,9 @@ Examples
 """
 
 from .bands import band_apply, band_integral, hz_to_rad, parse_bands
+from .decompose import AdditiveSplit
 from .io import load, save
+from .lowrank import ADIResult
 from .lyapunov import lyap_chol
 from .norms import h2_norm, hinf_norm
 from .schur import SchurForm
@@ -33,6 +35,8 @@ from .sparse import SparseStateSpace, as_sparse, second_order
 from .system import StateSpace, as_statespace
 
 __all__ = [
+    "ADIResult",
+    "AdditiveSplit",
     "SchurForm",
     "SparseStateSpace",
     "StateSpace",

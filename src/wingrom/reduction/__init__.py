@@ -27,9 +27,11 @@ from .balanced import Balancer
 from .catalog import CATALOG, Entry, Option, Prepared, register, registered, unregister
 from .dependent import reduce_dependent
 from .gramians import GRAMIAN_PAIRS, GramianFactors
+from .lowrank import LowRankInfo
 from .modal import modal_reduce
 from .projection import default_snapshot_times, empirical_factors, irka, pod_modes, pod_reduce
 from .registry import ELIMINATIONS, METHODS, Method
+from .sparse_unstable import MissedUnstableError, SparseSplit
 
 __all__ = [
     "CATALOG",
@@ -39,9 +41,12 @@ __all__ = [
     "Balancer",
     "Entry",
     "GramianFactors",
+    "LowRankInfo",
     "Method",
+    "MissedUnstableError",
     "Option",
     "Prepared",
+    "SparseSplit",
     "default_snapshot_times",
     "empirical_factors",
     "irka",

@@ -23,7 +23,24 @@ Examples
 import importlib
 from typing import Any
 
-from .config import StudyConfig, check_orders, from_dict, load, quick, to_toml, validate
+from .config import (
+    EnvelopeSection,
+    EstimationSection,
+    ExcitationSection,
+    ReductionSection,
+    ReportSection,
+    RunSection,
+    StudyConfig,
+    SuppressionConfig,
+    VisionSection,
+    WingSection,
+    check_orders,
+    from_dict,
+    load,
+    quick,
+    to_toml,
+    validate,
+)
 from .models import build_model, study_wing
 from .results import COLUMNS, ModelResult, StudyResult, read_csv, write_csv
 
@@ -66,9 +83,18 @@ def __getattr__(name: str) -> Any:
 
 __all__ = [
     "COLUMNS",
+    "EnvelopeSection",
+    "EstimationSection",
+    "ExcitationSection",
     "ModelResult",
+    "ReductionSection",
+    "ReportSection",
+    "RunSection",
     "StudyConfig",
     "StudyResult",
+    "SuppressionConfig",
+    "VisionSection",
+    "WingSection",
     "build_model",
     "check_orders",
     "from_dict",

@@ -17,6 +17,18 @@ Examples
 (2, 1, 1)
 """
 
+from .analysis import Margins
 from .design import Controller, lqg
+from .ekf import PerspectiveController, PerspectivePixels
+from .export import DiscreteMap
+from .schedule import InterpolatedSchedule
 
-__all__ = ["Controller", "lqg"]
+__all__ = [
+    "Controller",
+    "DiscreteMap",
+    "InterpolatedSchedule",
+    "Margins",
+    "PerspectiveController",
+    "PerspectivePixels",
+    "lqg",
+]

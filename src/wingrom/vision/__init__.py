@@ -24,11 +24,14 @@ Examples
 from .aided import (
     STATUS,
     FilterPredictor,
+    LostSearch,
+    Predictor,
     RandomWalkPredictor,
     TrackResult,
     gate_threshold,
     track,
 )
+from .calibration import Calibration
 from .render import Appearance, Occluder, Renderer, render_clip, scaled_camera
 from .trackers import (
     MIN_WINDOW_PX,
@@ -43,17 +46,29 @@ from .trackers import (
     unregister_tracker,
     window_centroids,
 )
-from .video import open_frames, read_init, tracks_csv, write_annotated, write_preview, write_tracks
+from .video import (
+    FrameSource,
+    open_frames,
+    read_init,
+    tracks_csv,
+    write_annotated,
+    write_preview,
+    write_tracks,
+)
 
 __all__ = [
     "MIN_WINDOW_PX",
     "STATUS",
     "TRACKERS",
     "Appearance",
+    "Calibration",
     "CentroidTracker",
     "FilterPredictor",
+    "FrameSource",
+    "LostSearch",
     "Occluder",
     "OpenCVTracker",
+    "Predictor",
     "RandomWalkPredictor",
     "Renderer",
     "TrackResult",
