@@ -134,7 +134,9 @@ def test_public_classes_import_from_their_package(package):
     missing = [f"{m}.{c}" for m, c in classes if c not in pkg.__all__]
     assert not missing, f"wingrom.{package}.__all__ lacks: {', '.join(missing)}"
     for module, cls in classes:
-        assert getattr(pkg, cls) is getattr(importlib.import_module(pkg.__name__ + "." + module), cls)
+        assert getattr(pkg, cls) is getattr(
+            importlib.import_module(pkg.__name__ + "." + module), cls
+        )
 
 
 @pytest.mark.parametrize("package", sorted(_PACKAGE_MODULES))
