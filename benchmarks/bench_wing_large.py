@@ -217,6 +217,11 @@ def _reduce(wing, sections: int, method: str, dense_reference: bool) -> dict:
                 row["twice_neglected_hsv"] = float(2 * np.sum(bal.hsv[r:]))
             rows.append(row)
     out["roms"] = rows
+    out["unstable_orders"] = {
+        elim: ", ".join(str(x["order"]) for x in rows if x["elimination"] == elim and not x["stable"])
+        or "none"
+        for elim in ("truncate", "spa")
+    }
     if dense_reference:
         part = coupled_part(g)[0].to_dense()
         t = time.perf_counter()
