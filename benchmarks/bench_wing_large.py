@@ -217,11 +217,10 @@ def _reduce(wing, sections: int, method: str, dense_reference: bool) -> dict:
                 row["twice_neglected_hsv"] = float(2 * np.sum(bal.hsv[r:]))
             rows.append(row)
     out["roms"] = rows
-    out["unstable_orders"] = {
-        elim: ", ".join(str(x["order"]) for x in rows if x["elimination"] == elim and not x["stable"])
-        or "none"
-        for elim in ("truncate", "spa")
-    }
+    out["unstable_orders"] = {}
+    for elim in ("truncate", "spa"):
+        bad = [str(x["order"]) for x in rows if x["elimination"] == elim and not x["stable"]]
+        out["unstable_orders"][elim] = ", ".join(bad) or "none"
     if dense_reference:
         part = coupled_part(g)[0].to_dense()
         t = time.perf_counter()
