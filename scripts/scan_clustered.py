@@ -2,29 +2,56 @@
 
 Run: ``python scripts/scan_clustered.py``. For each system in tests/data/clustered/ and each
 balanced method, counts the unstable reduced models over orders 1..nmin, by truncation and
-by SPA, with the band [0, median |lambda|] for the banded methods.
+by SPA, with the band [0, median |lambda|] for the banded methods. Writes
+benchmarks/results/clustered.json (with the commit, date and command of the run).
 """
 
 from __future__ import annotations
 
+import json
+import os
+import platform
+import subprocess
+import sys
 import warnings
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
 
 import wingrom as wr
+from wingrom.files import write_text
 
-DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "clustered"
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "tests" / "data" / "clustered"
+OUT = ROOT / "benchmarks" / "results" / "clustered.json"
+
+
+def _meta() -> dict:
+    """Commit, date, command and machine of this run."""
+    git = subprocess.run(
+        ["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True, check=False
+    )
+    return {
+        "commit": git.stdout.strip() or "unknown",
+        "date": datetime.now(UTC).isoformat(timespec="seconds"),
+        "command": " ".join(["python", "scripts/scan_clustered.py", *sys.argv[1:]]),
+        "cores": os.cpu_count(),
+        "python": platform.python_version(),
+    }
 
 
 def main() -> None:
+    """Scan every order of every clustered system; print a line each and write the JSON."""
     warnings.simplefilter("ignore")
+    systems: dict = {}
     for path in sorted(DATA.glob("*.npz")):
-        sys = wr.load(path)
-        band = (0.0, float(np.median(np.abs(sys.poles()))))
+        sys_ = wr.load(path)
+        band = (0.0, float(np.median(np.abs(sys_.poles()))))
+        entry: dict = {"n": sys_.n, "band_rad_s": list(band)}
         for method in ("bt", "mflmr", "mflmr-paper"):
-            bal = wr.Balancer(sys, method, None if method == "bt" else band)
-            line = [f"{path.stem} (n = {sys.n}) {method}: nmin {bal.nmin}"]
+            bal = wr.Balancer(sys_, method, None if method == "bt" else band)
+            row: dict = {"nmin": bal.nmin}
             worst = -np.inf
             for elim in ("truncate", "spa"):
                 bad = []
@@ -33,9 +60,18 @@ def main() -> None:
                     if re >= 0:
                         bad.append(r)
                         worst = max(worst, re)
-                line.append(f"{elim} unstable {len(bad)} of {bal.nmin} {bad[:6]}")
-            line.append(f"max Re {worst:.3g}")
-            print("; ".join(line))
+                row[f"{elim}_unstable"] = len(bad)
+                row[f"{elim}_unstable_orders"] = bad
+            row["max_re_unstable"] = None if worst == -np.inf else worst
+            entry[method] = row
+            print(
+                f"{path.stem} (n = {sys_.n}) {method}: nmin {bal.nmin}; truncation unstable "
+                f"{row['truncate_unstable']}, SPA unstable {row['spa_unstable']}; "
+                f"max Re {worst:.3g}"
+            )
+        systems[path.stem] = entry
+    write_text(OUT, json.dumps({**_meta(), "systems": systems}, indent=2) + "\n")
+    print(f"wrote {OUT.relative_to(ROOT)}")
 
 
 if __name__ == "__main__":
