@@ -64,3 +64,17 @@ def test_info_quiet_still_describes_the_model(tmp_path, capsys):
     assert main(["info", str(path), "--quiet", "--hsv", "2"]) == 0
     out = capsys.readouterr()
     assert "2 states, 1 inputs, 1 outputs" in out.out and out.err == ""
+
+
+def test_reduce_refuses_to_replace_a_file_without_force(tmp_path, capsys):
+    from wingrom.lti import StateSpace
+
+    model = tmp_path / "g.npz"
+    StateSpace([[-1.0, 0.0], [0.0, -2.0]], [[1.0], [1.0]], [[1.0, 1.0]]).save(model)
+    out = tmp_path / "rom.npz"
+    out.write_bytes(b"mine")
+    argv = ["reduce", str(model), "--order", "1", "--method", "bt", "--out", str(out)]
+    assert main(argv) == 2
+    assert "--out" in capsys.readouterr().err and out.read_bytes() == b"mine"
+    assert main([*argv, "--force", "--quiet"]) == 0
+    assert out.read_bytes() != b"mine"

@@ -469,6 +469,10 @@ def _cmd_reduce(args: argparse.Namespace) -> int:
         if not (np.isfinite(lo) and np.isfinite(hi) and 0 <= lo < hi):
             raise WingromError(f"--band-hz: need 0 <= LO < HI in Hz, got {lo:g} {hi:g}")
         band = hz_to_rad((lo, hi))
+    if Path(args.out).exists() and not args.force:  # never replace a file unasked
+        raise WingromError(
+            f"--out: {args.out} already exists; give another name or --force to replace it"
+        )
     t0 = time.perf_counter()
     elim = args.elimination if args.elimination in METHODS[args.method].eliminations else None
     extra = {"solver": args.solver} if balanced else {}
@@ -932,6 +936,7 @@ def parser() -> argparse.ArgumentParser:
         "folder of MatrixMarket files is always sparse",
     )
     r.add_argument("--out", required=True, help="output .npz or .mat")
+    r.add_argument("--force", action="store_true", help="replace an existing --out file")
     r.add_argument("--quiet", action="store_true", help=QUIET_HELP)
     r.set_defaults(func=_cmd_reduce)
 
