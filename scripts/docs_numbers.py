@@ -7,7 +7,8 @@ A number is written in Markdown between two invisible comments that name its sou
 ``study.json`` is a file of ``benchmarks/results/`` (a ``.csv`` file is read as a table, the
 key then being ``ROW.COLUMN`` with ``ROW`` the first column's value), the key a dotted path
 into it (list items by index; ``KEY1/KEY2`` for a ratio of two), and the last field a Python
-format specification, optionally preceded by a scale (``*100:.1f`` for a fraction in per cent).
+format specification, optionally preceded by a scale (``*100:.1f`` for a fraction in per cent);
+``len`` writes the length of a list (``unstable:len`` for how many orders were unstable).
 
 ``python scripts/docs_numbers.py`` lists every number whose text differs from its source and
 exits 1 if there is one (the test suite runs the same check); ``--write`` rewrites them.
@@ -71,6 +72,8 @@ def value(src: str, key: str, fmt: str, results: Path = RESULTS, cache: dict | N
         )
     else:
         node = _lookup(src, key, results, cache)
+    if fmt == "len":
+        return str(len(node))
     scale, _, spec = fmt.rpartition(":") if fmt.startswith("*") else ("", "", fmt.lstrip(":"))
     if scale:
         node = float(node) * float(scale[1:])

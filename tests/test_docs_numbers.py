@@ -27,11 +27,12 @@ def test_a_planted_stale_number_fails(tmp_path):
     (tmp_path / "docs").mkdir()
     results = tmp_path / "results"
     results.mkdir()
-    (results / "r.json").write_text(json.dumps({"a": {"b": [0.5, 2.25]}, "t": 1.0}))
+    (results / "r.json").write_text(json.dumps({"a": {"b": [0.5, 2.25]}, "t": 1.0, "u": [[1, 2]]}))
     readme = tmp_path / "README.md"
     readme.write_text(
         "fast: <!--#r.json:a.b.1:.1f-->2.2<!--/#--> s, "
-        "share <!--#r.json:a.b.0:*100:.0f-->50<!--/#--> %\n"
+        "share <!--#r.json:a.b.0:*100:.0f-->50<!--/#--> %, "
+        "<!--#r.json:u:len-->1<!--/#--> unstable\n"
     )
     # 2.25 shows as 2.2 (round half to even), 0.5 as 50 %: both current
     assert docs_numbers.check([readme], results) == []
