@@ -39,6 +39,7 @@ from pathlib import Path
 import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
+from wingrom.errors import WingromError
 from wingrom.lti import hz_to_rad
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -264,12 +265,19 @@ def main() -> None:
         lr = [_lowrank(aero.Wing.paper(n_sections=40), 40), _lowrank(wing500, 500)]
         fl = []
         for method in ("bt", "mflmr", "flbt"):
-            fl += [
-                _reduce(aero.Wing.paper(n_sections=13), 13, method, True),
-                _reduce(aero.Wing.paper(n_sections=40), 40, method, True),
-                _reduce(wing500, 500, method, False),
-            ]
+            for sections in (13, 40, 500):
+                wing = wing500 if sections == 500 else aero.Wing.paper(n_sections=sections)
+                t = time.perf_counter()
+                try:
+                    fl.append(_reduce(wing, sections, method, sections != 500))
+                except WingromError as exc:  # the benchmark records what failed, and goes on
+                    seconds = time.perf_counter() - t
+                    fl.append({"method": method, "sections": sections, "error": str(exc)})
+                    fl[-1]["seconds_to_error"] = seconds
+                    print(f"{method} {sections} sections: {exc}")
         for r in fl:
+            if "error" in r:
+                continue
             best = min(x["inband_rel_error"] for x in r["roms"] if x["order"] <= 8)
             unstable = sorted({x["order"] for x in r["roms"] if not x["stable"]})
             print(
