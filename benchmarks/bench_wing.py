@@ -65,6 +65,7 @@ def main() -> None:
         "flutter_sweep_400_s": t_sweep,
         "sweep_over_400_eigs": t_sweep / (400 * t_eig),
         "flutter_speed": res.speed,
+        "flutter_frequency_hz": res.frequency / (2 * np.pi),
     }
     OUT.parent.mkdir(parents=True, exist_ok=True)
     write_text(OUT, json.dumps(out, indent=2) + "\n")

@@ -59,3 +59,17 @@ def test_an_unknown_key_is_reported(tmp_path):
     doc.write_text("<!--#r.json:nope:.1f-->1<!--/#--> <!--#gone.json:x:.1f-->1<!--/#-->")
     problems = docs_numbers.check([doc], results)
     assert len(problems) == 2 and "no 'nope'" in problems[0] and "gone.json" in problems[1]
+
+
+def test_every_results_file_records_how_it_was_made():
+    """Commit, date, command and cores in every results file a number may come from."""
+    missing = {}
+    for path in sorted(docs_numbers.RESULTS.glob("*.json")):
+        data = json.loads(path.read_text(encoding="utf-8"))
+        machine = data.get("machine") if isinstance(data.get("machine"), dict) else {}
+        keys = [k for k in ("commit", "date", "command") if not data.get(k)]
+        if not (data.get("cores") or machine.get("cores")):
+            keys.append("cores")
+        if keys:
+            missing[path.name] = keys
+    assert missing == {}
