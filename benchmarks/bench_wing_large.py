@@ -1,4 +1,4 @@
-"""The large sparse wing (issue 14, item 4): sparse flutter and the low-rank reduction.
+"""The large sparse wing: sparse flutter and the low-rank reduction.
 
 1. 40 sections (560 states): the flutter speed by the sparse path
    (:func:`wingrom.aero.flutter.sparse_flutter`, shift-invert eigenvalues near the lowest
@@ -27,17 +27,47 @@ Run: ``python benchmarks/bench_wing_large.py`` (about 5-10 minutes on this machi
 from __future__ import annotations
 
 import json
+import os
 import platform
+import subprocess
+import sys
 import time
 import warnings
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
+from threadpoolctl import threadpool_info, threadpool_limits
 
+from wingrom.errors import WingromError
 from wingrom.lti import hz_to_rad
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results" / "wing_large.json"
+
+
+def _meta() -> dict:
+    """Commit, date, command and machine (cores, BLAS libraries and threads) of this run."""
+    here = Path(__file__).resolve().parent
+    git = subprocess.run(
+        ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=False
+    )
+    with threadpool_limits(limits=1):
+        blas = [
+            {"library": i["internal_api"], "version": i.get("version"), "threads": i["num_threads"]}
+            for i in threadpool_info()
+        ]
+    return {
+        "commit": git.stdout.strip() or "unknown",
+        "date": datetime.now(UTC).isoformat(timespec="seconds"),
+        "command": " ".join(["python", f"benchmarks/{Path(__file__).name}", *sys.argv[1:]]),
+        "cores": os.cpu_count(),
+        "blas": blas,
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+    }
+
+
 SPEEDS_40 = np.linspace(40.0, 100.0, 13)
 SPEEDS_500 = np.linspace(50.0, 90.0, 9)
 V_REDUCE = 40.0  # m/s, below flutter (68.8 m/s)
@@ -188,6 +218,10 @@ def _reduce(wing, sections: int, method: str, dense_reference: bool) -> dict:
                 row["twice_neglected_hsv"] = float(2 * np.sum(bal.hsv[r:]))
             rows.append(row)
     out["roms"] = rows
+    out["unstable_orders"] = {}
+    for elim in ("truncate", "spa"):
+        bad = [str(x["order"]) for x in rows if x["elimination"] == elim and not x["stable"]]
+        out["unstable_orders"][elim] = ", ".join(bad) or "none"
     if dense_reference:
         part = coupled_part(g)[0].to_dense()
         t = time.perf_counter()
@@ -231,12 +265,19 @@ def main() -> None:
         lr = [_lowrank(aero.Wing.paper(n_sections=40), 40), _lowrank(wing500, 500)]
         fl = []
         for method in ("bt", "mflmr", "flbt"):
-            fl += [
-                _reduce(aero.Wing.paper(n_sections=13), 13, method, True),
-                _reduce(aero.Wing.paper(n_sections=40), 40, method, True),
-                _reduce(wing500, 500, method, False),
-            ]
+            for sections in (13, 40, 500):
+                wing = wing500 if sections == 500 else aero.Wing.paper(n_sections=sections)
+                t = time.perf_counter()
+                try:
+                    fl.append(_reduce(wing, sections, method, sections != 500))
+                except WingromError as exc:  # the benchmark records what failed, and goes on
+                    seconds = time.perf_counter() - t
+                    fl.append({"method": method, "sections": sections, "error": str(exc)})
+                    fl[-1]["seconds_to_error"] = seconds
+                    print(f"{method} {sections} sections: {exc}")
         for r in fl:
+            if "error" in r:
+                continue
             best = min(x["inband_rel_error"] for x in r["roms"] if x["order"] <= 8)
             unstable = sorted({x["order"] for x in r["roms"] if not x["stable"]})
             print(
@@ -264,8 +305,7 @@ def main() -> None:
                 + f", {r['seconds']:.1f} s"
             )
     result = {
-        "machine": platform.platform(),
-        "date": time.strftime("%Y-%m-%d"),
+        **_meta(),
         "blas_threads": 1,
         "flutter_40": f40,
         "flutter_500": f500,

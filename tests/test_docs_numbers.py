@@ -27,11 +27,12 @@ def test_a_planted_stale_number_fails(tmp_path):
     (tmp_path / "docs").mkdir()
     results = tmp_path / "results"
     results.mkdir()
-    (results / "r.json").write_text(json.dumps({"a": {"b": [0.5, 2.25]}, "t": 1.0}))
+    (results / "r.json").write_text(json.dumps({"a": {"b": [0.5, 2.25]}, "t": 1.0, "u": [[1, 2]]}))
     readme = tmp_path / "README.md"
     readme.write_text(
         "fast: <!--#r.json:a.b.1:.1f-->2.2<!--/#--> s, "
-        "share <!--#r.json:a.b.0:*100:.0f-->50<!--/#--> %\n"
+        "share <!--#r.json:a.b.0:*100:.0f-->50<!--/#--> %, "
+        "<!--#r.json:u:len-->1<!--/#--> unstable\n"
     )
     # 2.25 shows as 2.2 (round half to even), 0.5 as 50 %: both current
     assert docs_numbers.check([readme], results) == []
@@ -58,3 +59,17 @@ def test_an_unknown_key_is_reported(tmp_path):
     doc.write_text("<!--#r.json:nope:.1f-->1<!--/#--> <!--#gone.json:x:.1f-->1<!--/#-->")
     problems = docs_numbers.check([doc], results)
     assert len(problems) == 2 and "no 'nope'" in problems[0] and "gone.json" in problems[1]
+
+
+def test_every_results_file_records_how_it_was_made():
+    """Commit, date, command and cores in every results file a number may come from."""
+    missing = {}
+    for path in sorted(docs_numbers.RESULTS.glob("*.json")):
+        data = json.loads(path.read_text(encoding="utf-8"))
+        machine = data.get("machine") if isinstance(data.get("machine"), dict) else {}
+        keys = [k for k in ("commit", "date", "command") if not data.get(k)]
+        if not (data.get("cores") or machine.get("cores")):
+            keys.append("cores")
+        if keys:
+            missing[path.name] = keys
+    assert missing == {}

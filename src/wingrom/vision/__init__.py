@@ -24,11 +24,14 @@ Examples
 from .aided import (
     STATUS,
     FilterPredictor,
+    LostSearch,
+    Predictor,
     RandomWalkPredictor,
     TrackResult,
     gate_threshold,
     track,
 )
+from .calibration import Calibration
 from .render import Appearance, Occluder, Renderer, render_clip, scaled_camera
 from .trackers import (
     MIN_WINDOW_PX,
@@ -44,6 +47,7 @@ from .trackers import (
     window_centroids,
 )
 from .video import (
+    FrameSource,
     open_frames,
     read_ahead,
     read_init,
@@ -58,10 +62,14 @@ __all__ = [
     "STATUS",
     "TRACKERS",
     "Appearance",
+    "Calibration",
     "CentroidTracker",
     "FilterPredictor",
+    "FrameSource",
+    "LostSearch",
     "Occluder",
     "OpenCVTracker",
+    "Predictor",
     "RandomWalkPredictor",
     "Renderer",
     "TrackResult",
