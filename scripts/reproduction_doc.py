@@ -25,15 +25,15 @@ from wingrom.metrics import psd
 from wingrom.report.paper import (
     PAPER_METHODS,
     RULES,
-    _lowest,
-    _value,
     comparison_verdict,
     effect,
+    lowest_order,
     paper_table,
     psd_table,
+    row_value,
 )
 from wingrom.report.render import md_table
-from wingrom.report.tables import _stability_statement, notes, summary_table
+from wingrom.report.tables import notes, stability_statement, summary_table
 from wingrom.study import ModelResult, StudyResult, config, read_csv
 from wingrom.study.models import prepare_model
 from wingrom.study.results import rate_key
@@ -152,7 +152,7 @@ def _why(res: StudyResult) -> list[str]:
     for m in (m1, m2):
         f = np.abs(m.poles.imag[m.poles.imag > 0]) / (2 * np.pi)
         modes.append((int(np.sum(f <= nyq)), int(np.sum(f <= band)), f.size))
-    bt = [_lowest(m.rows, "bt", "truncate", "r2", 0.995) for m in (m1, m2)]
+    bt = [lowest_order(m.rows, "bt", "truncate", "r2", 0.995) for m in (m1, m2)]
     out.append(
         "**A different wing.** Ours is wingrom's strip-theory model of the paper's geometry, "
         "not the paper's Proteus matrices (not published). Its tip heave is carried by few "
@@ -164,12 +164,12 @@ def _why(res: StudyResult) -> list[str]:
     )
 
     s1, s2 = (m.hsv.get("bt") for m in (m1, m2))
-    err4 = [_value(m.rows, main, "truncate", 4, "hinf_band_rel") for m in (m1, m2)]
+    err4 = [row_value(m.rows, main, "truncate", 4, "hinf_band_rel") for m in (m1, m2)]
     cases = []
     for meth in (x for x in PAPER_METHODS if x in cfg.methods):
         for rate in (cfg.rate_hz, *cfg.extra_rates_hz):
             key = "r2" if rate == cfg.rate_hz else f"r2_{rate_key(rate)}"
-            a, b = (_lowest(m.rows, meth, "spa", key, 0.995) for m in (m1, m2))
+            a, b = (lowest_order(m.rows, meth, "spa", key, 0.995) for m in (m1, m2))
             word = "not computed"
             if a is not None and b is not None:
                 word = comparison_verdict(effect("r2", a, b, lowest=True), None).split(" (")[0]
@@ -194,7 +194,7 @@ def _why(res: StudyResult) -> list[str]:
         inband = float(np.sum(p[(f > nyq) & (f <= band)])) / total
         key = f"r2_{_rate(cfg.extra_rates_hz)}"
         lo = [
-            (_lowest(m.rows, main, e, "r2", 0.995), _lowest(m.rows, main, e, key, 0.995))
+            (lowest_order(m.rows, main, e, "r2", 0.995), lowest_order(m.rows, main, e, key, 0.995))
             for m in (m1, m2)
             for e in ("truncate", "spa")
         ]
@@ -229,13 +229,13 @@ def _why(res: StudyResult) -> list[str]:
     orders = [k for k in range(2, 21)]
     hi = [
         (
-            _value(m1.rows, main, "spa", k, "hinf_out_rel"),
-            _value(m1.rows, main, "truncate", k, "hinf_out_rel"),
+            row_value(m1.rows, main, "spa", k, "hinf_out_rel"),
+            row_value(m1.rows, main, "truncate", k, "hinf_out_rel"),
         )
         for k in orders
     ]
     worse = sum(a > b for a, b in hi if np.isfinite(a) and np.isfinite(b))
-    r2lo = [_value(m1.rows, main, e, 4, "r2") for e in ("spa", "truncate")]
+    r2lo = [row_value(m1.rows, main, e, 4, "r2") for e in ("spa", "truncate")]
     out.append(
         "**Singular perturbation changes D.** The SPA model passes D·u straight to the "
         "output, a white component of the error the full model does not have: it raises "
@@ -306,7 +306,7 @@ def _main(outdir: str = "out") -> None:
         "",
         "## Lowest order per method",
         "",
-        f"Stability: {_stability_statement(res)}.",
+        f"Stability: {stability_statement(res)}.",
         "",
         md_table(summary_table(res)),
         "",

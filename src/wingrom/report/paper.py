@@ -25,12 +25,35 @@ import numpy as np
 from ..study.results import StudyResult, rate_key
 
 
-def _lowest(rows: list[dict[str, Any]], method: str, elim: str, key: str, thr: float) -> Any:
+def lowest_order(rows: list[dict[str, Any]], method: str, elim: str, key: str, thr: float) -> Any:
     """Lowest order from which every computed order up to the largest meets ``thr``.
 
     The paper's reading ("achieved up to 4 states remaining"): orders that were not
     computed (above the numerically minimal order) are skipped, an unstable or failing
     order breaks the run.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Study rows (``study.csv``) of one model.
+    method, elim : str
+        Reduction method and elimination.
+    key : str
+        Column to test, e.g. ``"r2"``.
+    thr : float
+        Threshold the column must reach.
+
+    Returns
+    -------
+    int or None
+        The order, or ``None`` when the largest order already fails.
+
+    Examples
+    --------
+    >>> rows = [dict(method="bt", elimination="spa", order=k, stable=True, r2=v)
+    ...         for k, v in [(1, 0.9), (2, 0.996), (3, 0.999)]]
+    >>> lowest_order(rows, "bt", "spa", "r2", 0.995)
+    2
     """
     sel = sorted(
         (r for r in rows if r["method"] == method and r["elimination"] == elim),
@@ -50,7 +73,30 @@ def _lowest(rows: list[dict[str, Any]], method: str, elim: str, key: str, thr: f
 LJUNG_LEVEL = 0.05
 
 
-def _value(rows: list[dict[str, Any]], method: str, elim: str, order: int, key: str) -> float:
+def row_value(rows: list[dict[str, Any]], method: str, elim: str, order: int, key: str) -> float:
+    """One column of the study row of ``method``, ``elim`` and ``order`` (NaN if absent).
+
+    Parameters
+    ----------
+    rows : list of dict
+        Study rows of one model.
+    method, elim : str
+        Reduction method and elimination.
+    order : int
+        Reduced order.
+    key : str
+        Column.
+
+    Returns
+    -------
+    float
+        The value, NaN when the row or the column is missing.
+
+    Examples
+    --------
+    >>> row_value([dict(method="bt", elimination="spa", order=2, r2=0.99)], "bt", "spa", 2, "r2")
+    0.99
+    """
     for r in rows:
         if r["method"] == method and r["elimination"] == elim and r["order"] == order:
             return r.get(key, math.nan)
@@ -716,9 +762,9 @@ def _measure(
             ratio = head[:-1] / head[1:]
         return float(np.argmax(ratio) + 1)
     if order is None:
-        low = _lowest(rows, meth, side.elimination, key, side.threshold)
+        low = lowest_order(rows, meth, side.elimination, key, side.threshold)
         return math.nan if low is None else float(low)
-    v = _value(rows, meth, side.elimination, order, key)
+    v = row_value(rows, meth, side.elimination, order, key)
     return 100 * v if per_rate else v
 
 
@@ -743,7 +789,7 @@ def _ljung(result: StudyResult, model: str, claim: Claim, method: str) -> str:
 
     def get(s: Side, k: int, key: str) -> float:
         meth = method if s.method == MAIN else s.method
-        return _value(rows, meth, s.elimination, k, key)
+        return row_value(rows, meth, s.elimination, k, key)
 
     if claim.kind == "percentage":
         return whiteness(get(side, side.order, "ljung_p"))
@@ -903,8 +949,8 @@ def psd_table(result: StudyResult) -> list[list[str]]:
         for meth in mains:
             for elim in ("spa", "truncate"):
                 for k in named.get(m.damping, ()):
-                    a = _value(m.rows, meth, elim, k, "hinf_band_rel")
-                    b = _value(m.rows, meth, elim, k, "hinf_out_rel")
+                    a = row_value(m.rows, meth, elim, k, "hinf_band_rel")
+                    b = row_value(m.rows, meth, elim, k, "hinf_out_rel")
                     if np.isfinite(a) or np.isfinite(b):
                         label = {"modal": "1", "asjes": "2"}.get(m.damping, m.damping)
                         table.append([label, meth, elim, str(k), f"{a:.3g}", f"{b:.3g}"])

@@ -28,7 +28,7 @@ from .study_figures import (
     fig_sparsity,
     fig_time,
 )
-from .tables import _stability_statement, explanations, notes, summary_table
+from .tables import explanations, notes, stability_statement, summary_table
 
 
 # --------------------------------------------------------------------- output
@@ -150,7 +150,7 @@ def write_report(result: StudyResult) -> dict[str, Path]:
         }
         est_figs = [(c, out / f"{k}.png") for k, c in caps.items() if (out / f"{k}.png").is_file()]
     summary, paper, psd = summary_table(result), paper_table(result), psd_table(result)
-    stab = _stability_statement(result)
+    stab = stability_statement(result)
     orders = "1..n-1" if cfg.orders == "all" else f"{min(cfg.orders)}..{max(cfg.orders)}"
     setup = (
         f"{cfg.wing.wing} wing, {result.models[0].n} states, V = {cfg.airspeed:g} m/s, "

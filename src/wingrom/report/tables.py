@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from ..reduction import registry
 from ..study.results import StudyResult, rate_key
-from .paper import LJUNG_LEVEL, _lowest
+from .paper import LJUNG_LEVEL, lowest_order
 from .study_figures import _combos
 
 
@@ -60,19 +60,37 @@ def summary_table(result: StudyResult) -> list[list[str]]:
                 meth,
                 elim,
                 f"{stable}/{computed}",
-                str(_lowest(rows, meth, elim, "r2", 0.995) or "–"),
-                str(_lowest(rows, meth, elim, "acf_within", 0.95) or "–"),
-                str(_lowest(rows, meth, elim, "acf_within_l", 0.95) or "–"),
-                str(_lowest(rows, meth, elim, "ljung_p", LJUNG_LEVEL) or "–"),
+                str(lowest_order(rows, meth, elim, "r2", 0.995) or "–"),
+                str(lowest_order(rows, meth, elim, "acf_within", 0.95) or "–"),
+                str(lowest_order(rows, meth, elim, "acf_within_l", 0.95) or "–"),
+                str(lowest_order(rows, meth, elim, "ljung_p", LJUNG_LEVEL) or "–"),
             ]
             for k in extra:
-                line.append(str(_lowest(rows, meth, elim, f"r2_{k}", 0.995) or "–"))
-                line.append(str(_lowest(rows, meth, elim, f"acf_within_{k}", 0.95) or "–"))
+                line.append(str(lowest_order(rows, meth, elim, f"r2_{k}", 0.995) or "–"))
+                line.append(str(lowest_order(rows, meth, elim, f"acf_within_{k}", 0.95) or "–"))
             table.append(line)
     return table
 
 
-def _stability_statement(result: StudyResult) -> str:
+def stability_statement(result: StudyResult) -> str:
+    """One sentence per model and method: how many reduced models are stable.
+
+    Parameters
+    ----------
+    result : StudyResult
+        A finished study.
+
+    Returns
+    -------
+    str
+        The statement, with which methods are stable by theory.
+
+    Examples
+    --------
+    >>> from wingrom.study import StudyResult
+    >>> callable(stability_statement) and StudyResult is not None
+    True
+    """
     parts = []
     methods = result.config.methods
     for m in result.models:
