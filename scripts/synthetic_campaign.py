@@ -4,9 +4,12 @@ The wing file (``wing.toml``) is a uniform wing unlike the presets
 (:mod:`wingrom.experiments.synthetic`); the "as built" wing that is filmed has its
 stiffness and inertia off the file's by ``--stiffness`` and ``--inertia`` (the model
 updating route is meant to find them). Runs at ``--fractions`` of the built wing's flutter
-speed under random forces and moments, rendered at 640 x 480 with sensor noise 1.5 grey
-levels, written as Motion-JPEG AVI with their INIT.csv, then ``wingrom campaign`` runs on them and
-``truth.json`` records the true eigenvalues and flutter speed with the errors.
+speed under random forces and moments, filmed through a camera with lens distortion
+(:func:`wingrom.experiments.synthetic.lens_camera`, k1 = -0.15) at 640 x 480 with sensor
+noise 1.5 grey levels, written as Motion-JPEG AVI with their INIT.csv. Checkerboard images
+rendered through the same lens go to ``wingrom calibrate``; ``wingrom campaign`` runs on the
+videos with that calibrated camera file (its pose found from the markers of the first frame),
+and ``truth.json`` records the true camera, eigenvalues and flutter speed with the errors.
 
     python scripts/synthetic_campaign.py OUT [--duration 30] [--rate 200] [--seed 0]
 """
@@ -29,8 +32,53 @@ from wingrom.experiments.inputs import load_wing
 from wingrom.files import write_text
 
 
+def calibrate_lens(out: Path, cam, boards: int = 12, seed: int = 0) -> tuple[Path, dict]:
+    """Render ``boards`` checkerboard images through ``cam``, run ``wingrom calibrate`` on them.
+
+    Parameters
+    ----------
+    out : Path
+        Folder; the images go to ``out/boards``, the camera file to ``out/camera.toml``.
+    cam : Camera
+        The true camera (intrinsics and lens).
+    boards : int
+        Number of images.
+    seed : int
+        Seed of the views and noise.
+
+    Returns
+    -------
+    camera : Path
+        The calibrated camera file.
+    errors : dict
+        fx, fy, cx, cy (%) and k1 (%) against ``cam``, and the reprojection RMS (px).
+
+    Examples
+    --------
+    >>> callable(calibrate_lens)
+    True
+    """
+    import tomllib
+
+    (out / "boards").mkdir(parents=True, exist_ok=True)
+    syn.write_board_images(out / "boards", cam, boards, seed=seed)
+    path = out / "camera.toml"
+    args = ["calibrate", "--images", str(out / "boards"), "--square-mm", "25"]
+    if wingrom([*args, "--out", str(path), "--quiet", "--force"]):
+        raise SystemExit("calibrate failed")
+    c = tomllib.loads(path.read_text())["camera"]
+    K, d = np.array(c["K"]), np.array(c["dist"])
+    got = [K[0, 0], K[1, 1], K[0, 2], K[1, 2], d[0]]
+    true = [cam.K[0, 0], cam.K[1, 1], cam.K[0, 2], cam.K[1, 2], cam.dist[0]]
+    err = {
+        f"{k}_error_pct": 100 * (g / t - 1)
+        for k, g, t in zip(("fx", "fy", "cx", "cy", "k1"), got, true, strict=True)
+    }
+    return path, {**err, "rms_px": float(c["rms_px"]), "true_dist": cam.dist.tolist()}
+
+
 def build(out: Path, duration: float, rate: float, fractions, stiffness, inertia, seed=0):
-    """Write the wing and camera files, the rendered runs and ``runs.csv`` into ``out``.
+    """Write the wing file, the calibrated camera file, the rendered runs and ``runs.csv``.
 
     Parameters
     ----------
@@ -56,22 +104,28 @@ def build(out: Path, duration: float, rate: float, fractions, stiffness, inertia
     True
     """
     out.mkdir(parents=True, exist_ok=True)
-    wing, cam = syn.write_files(out, np.zeros(5), rate)
+    lens = syn.lens_camera(rate=rate)
+    wing = write_text(out / "wing.toml", syn.wing_toml())
+    cam, calibration = calibrate_lens(out, lens, seed=seed)
     wf = load_wing(wing)
     built = dataclasses.replace(
         wf, wing=dataclasses.replace(wf.wing, K=stiffness * wf.wing.K, M=inertia * wf.wing.M)
     )
     vf = flutter(built.wing, speeds=np.linspace(2, 150, 400), zeta=built.zeta).speed
     rows = ["run,airspeed,rho,video,init"]
-    truth = {"flutter_speed": vf, "stiffness": stiffness, "inertia": inertia, "runs": {}}
+    truth = {
+        "flutter_speed": vf,
+        "stiffness": stiffness,
+        "inertia": inertia,
+        "calibration": calibration,
+        "runs": {},
+    }
     t0 = time.perf_counter()
     for i, fr in enumerate(fractions):
         V = fr * vf
         name = f"run{i + 1}"
         disp = syn.simulate_markers(built, V, 1.225, duration, rate, seed=seed + i)
-        video, init, _ = syn.render_run(
-            out, name, built, disp, cam=syn.camera(rate=rate), seed=seed + 100 + i
-        )
+        video, init, _ = syn.render_run(out, name, built, disp, cam=lens, seed=seed + 100 + i)
         rows.append(f"{name},{V:.4f},1.225,{video.name},{init.name}")
         truth["runs"][name] = {
             "airspeed": V,

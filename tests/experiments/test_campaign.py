@@ -19,15 +19,22 @@ RATE = 200.0
 
 @pytest.fixture(scope="module")
 def campaign(tmp_path_factory):
-    """Three runs of 8 s at 0.45, 0.66 and 0.87 of the flutter speed, rendered."""
+    """Three runs of 8 s at 0.45, 0.66 and 0.87 of the flutter speed, rendered through a
+    distorting lens, and the camera file ``wingrom calibrate`` makes of six board images."""
     d = tmp_path_factory.mktemp("campaign")
-    wing, cam = syn.write_files(d, np.zeros(5), RATE)
+    lens = syn.lens_camera(rate=RATE)
+    wing = write_text(d / "wing.toml", syn.wing_toml())
+    (d / "boards").mkdir()
+    syn.write_board_images(d / "boards", lens, 6)
+    cam = d / "camera.toml"
+    args = ["calibrate", "--images", str(d / "boards"), "--square-mm", "25", "--out", str(cam)]
+    assert main([*args, "--quiet"]) == 0
     wf = load_wing(wing)
     vf = flutter(wf.wing, speeds=np.linspace(2, 100, 300), zeta=wf.zeta).speed
     rows = ["run,airspeed,rho,video,init"]
     for i, fr in enumerate((0.45, 0.66, 0.87)):
         disp = syn.simulate_markers(wf, fr * vf, 1.225, 8.0, RATE, seed=i)
-        video, init, _ = syn.render_run(d, f"r{i}", wf, disp, seed=10 + i)
+        video, init, _ = syn.render_run(d, f"r{i}", wf, disp, cam=lens, seed=10 + i)
         rows.append(f"r{i},{fr * vf:.4f},1.225,{video.name},{init.name}")
     runs = write_text(d / "runs.csv", "\n".join(rows) + "\n")
     return d, wing, cam, runs, vf, rows
@@ -232,7 +239,7 @@ def test_a_campaign_resumes_only_with_the_same_tracking(campaign):
         ("--wing", ("chord_fraction = 0.95", "chord_fraction = 1.2"), "outside the chord"),
         ("--wing", ("GJ = 100.0\n", ""), "GJ: missing"),
         ("--camera", ("width = 640", "width = 800"), "image size 800 x 480 differs"),
-        ("--camera", ("rate = ", "fps = "), "fps: unknown key"),
+        ("--camera", ("images_used = ", "images = "), "images: unknown key"),
     ],
 )
 def test_bad_wing_and_camera_files_are_one_line_errors(
@@ -249,3 +256,105 @@ def test_bad_wing_and_camera_files_are_one_line_errors(
     err = capsys.readouterr().err
     assert err.startswith(f"wingrom: error: {flag} ") and says in err and str(bad) in err
     assert err.count("\n") == 1
+
+
+RHO, VF = 1.225, 40.0
+
+
+def _binary(V):
+    """Two modes whose characteristic polynomial makes the margin exactly quadratic in q.
+
+    ``s^4 + A3 s^3 + A2(q) s^2 + A1 s + A0(q)`` with ``A3, A1`` fixed, ``A2`` falling
+    linearly with the dynamic pressure ``q`` (the frequencies coalesce) and ``A0``
+    quadratic in ``q``: the Zimmerman-Weissenburger margin ``A2 A1/A3 - (A1/A3)^2 - A0``
+    is a quadratic in ``q``, zero at ``q_f = rho VF^2 / 2`` (Routh: a pair on the axis).
+    """
+    w1, w2, z1, z2 = 2 * np.pi * 4.0, 2 * np.pi * 10.0, 0.02, 0.03
+    A3 = 2 * (z1 * w1 + z2 * w2)
+    A1 = 2 * w1 * w2 * (z1 * w2 + z2 * w1)
+    r = A1 / A3
+    A2_0 = w1**2 + w2**2 + 4 * z1 * z2 * w1 * w2
+    A0_0 = w1**2 * w2**2
+    qf = 0.5 * RHO * VF**2
+    F0 = A2_0 * r - r**2 - A0_0
+    b = 0.3 * (w2**2 - w1**2) / qf
+    e = (F0 - b * r * qf) / qf**2  # F(q) = F0 - b r q - e q^2, F(qf) = 0
+    modes = []
+    for v in np.atleast_1d(V):
+        q = 0.5 * RHO * v**2
+        lam = np.roots([1.0, A3, A2_0 - b * q, A1, A0_0 + e * q**2])
+        lam = np.sort_complex(lam[lam.imag > 0])
+        assert lam.size == 2  # two oscillating modes
+        ms = []
+        for x in lam:
+            w, z = abs(x), -x.real / abs(x)
+            ms.append(
+                {
+                    "frequency_hz": w / (2 * np.pi),
+                    "damping": z,
+                    "damping_low": z - 2e-4,
+                    "damping_high": z + 2e-4,
+                }
+            )
+        modes.append(min(ms, key=lambda m: m["damping"]))  # critical first
+        modes.append(max(ms, key=lambda m: m["damping"]))
+    return modes[0::2], modes[1::2]
+
+
+def test_the_binary_systems_margin_is_zero_at_its_flutter_speed():
+    from wingrom.estimation import flutter_margin
+
+    crit, part = _binary([VF * 0.999, VF * 1.001])
+    lam = [
+        [
+            complex(-m["damping"], np.sqrt(1 - m["damping"] ** 2)) * 2 * np.pi * m["frequency_hz"]
+            for m in (c, p)
+        ]
+        for c, p in zip(crit, part, strict=True)
+    ]
+    assert flutter_margin(*lam[0]) > 0 and crit[0]["damping"] > 0
+    assert crit[1]["damping"] < 0
+
+
+def test_margin_route_holds_the_closed_form_flutter_speed():
+    from wingrom.experiments.campaign import margin_route
+
+    V = VF * np.array([0.45, 0.555, 0.66, 0.765, 0.87])
+    crit, part = _binary(V)
+    r = margin_route(V, crit, part, RHO, np.random.default_rng(0))
+    assert abs(r["forms"]["q^2"] / VF - 1) < 1e-6  # the exact form
+    lo, hi = r["interval"]
+    assert lo <= VF <= hi and lo <= r["speed"] <= hi
+    assert "rule" in r and r["runs_used"] == 5
+
+
+def test_damping_route_holds_the_truth_or_refuses():
+    from wingrom.experiments.campaign import damping_route
+
+    V = VF * np.array([0.45, 0.555, 0.66, 0.765, 0.87])
+    crit, _ = _binary(V)
+    r = damping_route(V, crit, np.random.default_rng(0))
+    if r["speed"] is None:
+        assert r["note"]
+    else:
+        assert r["interval"][0] <= VF <= r["interval"][1]
+
+
+def test_routes_refuse_far_extrapolation_and_a_missing_partner():
+    from wingrom.experiments.campaign import EXTRAPOLATION_LIMIT, damping_route, margin_route
+
+    low = VF * np.array([0.2, 0.25, 0.3, 0.35])  # the truth beyond the limit
+    crit, part = _binary(low)
+    for r in (
+        damping_route(low, crit, np.random.default_rng(0)),
+        margin_route(low, crit, part, RHO, np.random.default_rng(0)),
+    ):
+        assert VF > EXTRAPOLATION_LIMIT * low.max()
+        assert r["speed"] is None and r["interval"] == [None, None] and r["note"]
+    V = VF * np.array([0.45, 0.555, 0.66, 0.765, 0.87])
+    crit, part = _binary(V)
+    gone = [*part[:-1], None]  # the partner not seen in the highest-airspeed run
+    r = margin_route(V, crit, gone, RHO, np.random.default_rng(0))
+    assert r["speed"] is None and "highest-airspeed run" in r["note"]
+    r = margin_route(V, crit, [None, None, None, part[3], part[4]], RHO, np.random.default_rng(0))
+    assert r["speed"] is None and "fewer than 3 runs" in r["note"]

@@ -332,19 +332,262 @@ def run_point(
     return n
 
 
-def _interval(samples: np.ndarray) -> list[float]:
-    s = samples[np.isfinite(samples)]
-    if s.size < 0.5 * samples.size:
-        return [float("nan"), float("nan")]
-    return [float(np.percentile(s, 2.5)), float(np.percentile(s, 97.5))]
+#: An extrapolated route (damping fit, flutter margin) refuses - speed null, with the
+#: reason - when its prediction or its interval reaches beyond this factor times the
+#: highest airspeed it used.
+EXTRAPOLATION_LIMIT = 1.5
+
+#: Damping-fit forms: damping linear or quadratic in airspeed or in dynamic pressure.
+DAMPING_FORMS = (("V", 1), ("V", 2), ("q", 1), ("q", 2))
+
+#: Flutter-margin forms: the margin linear or quadratic in dynamic pressure.
+MARGIN_FORMS = (("q", 1), ("q", 2))
 
 
-def _quadratic_root(V: np.ndarray, z: np.ndarray) -> float:
-    c = np.polyfit(V, z, 2 if V.size >= 3 else 1)
-    r = np.roots(c)
+def _zero_above(V: np.ndarray, y: np.ndarray, var: str, deg: int) -> float:
+    """Lowest airspeed above ``V.max()`` where the polynomial fit of ``y`` is zero (NaN: none)."""
+    x = V if var == "V" else V**2
+    r = np.roots(np.polyfit(x, y, deg))
     r = r[np.isreal(r)].real
-    r = r[r > V.max()]
-    return float(r.min()) if r.size else float("nan")
+    r = r[r > x.max() * (1 - 1e-9)]
+    if r.size == 0:
+        return float("nan")
+    return float(r.min() if var == "V" else np.sqrt(r.min()))
+
+
+def _form_spread(
+    V: np.ndarray, y: np.ndarray, sy: np.ndarray, forms: tuple, rng: Any, draws: int
+) -> dict[str, Any]:
+    """Zero of every fit form on all points and leave-one-out, with its Monte-Carlo interval.
+
+    Returns the forms' speeds (``"V^1"`` ...: on all points), the leave-one-out speeds,
+    the union ``[lo, hi]`` of the forms' 2.5-97.5 % intervals over the scatter ``sy``
+    and of the leave-one-out speeds (NaN when any of them has no zero), and the median
+    of the forms' speeds.
+    """
+    speeds, loo, lo, hi = {}, [], [], []
+    for var, deg in forms:
+        if V.size < deg + 1:
+            continue
+        key = f"{var}^{deg}"
+        speeds[key] = _zero_above(V, y, var, deg)
+        mc = np.array(
+            [_zero_above(V, y + sy * rng.standard_normal(y.size), var, deg) for _ in range(draws)]
+        )
+        # a draw without a zero counts as infinitely far: the interval's upper end is
+        # infinite when more than 2.5 % of the draws have none
+        mc = np.where(np.isfinite(mc), mc, np.inf)
+        lo.append(np.percentile(mc, 2.5, method="nearest"))
+        hi.append(np.percentile(mc, 97.5, method="nearest"))
+        if V.size >= deg + 2:  # leave-one-out: still one point more than the form needs
+            for k in range(V.size):
+                keep = np.arange(V.size) != k
+                loo.append(_zero_above(V[keep], y[keep], var, deg))
+    every = np.array([*speeds.values(), *loo, *lo, *hi], float)
+    ok = every.size > 0 and bool(np.all(np.isfinite(every)))
+
+    def _json(x: float) -> float | None:  # JSON has no NaN
+        return float(x) if np.isfinite(x) else None
+
+    return {
+        "forms": {k: _json(v) for k, v in speeds.items()},
+        "leave_one_out": [_json(x) for x in loo],
+        "speed": float(np.median(list(speeds.values()))) if ok else float("nan"),
+        "interval": [float(min(*lo, *loo)), float(max(*hi, *loo))] if ok else [np.nan] * 2,
+    }
+
+
+def _refusal(V_used: float, spread: dict[str, Any], what: str) -> str | None:
+    """Why an extrapolated route gives no speed, or None when it gives one."""
+    if not np.isfinite(spread["speed"]):
+        return (
+            f"a plausible {what} fit (or 2.5 % of its draws over the scatter) has no zero "
+            "above the highest airspeed used"
+        )
+    hi = spread["interval"][1]
+    if hi > EXTRAPOLATION_LIMIT * V_used:
+        lo = spread["interval"][0]
+        return (
+            f"the {what} fits reach {lo:.3g}-{hi:.3g} m/s, beyond {EXTRAPOLATION_LIMIT:g} x "
+            f"the highest airspeed used ({V_used:.3g} m/s)"
+        )
+    return None
+
+
+def _sd(m: dict) -> float:
+    s = (m["damping_high"] - m["damping_low"]) / 3.92
+    return float(s) if np.isfinite(s) else float("nan")
+
+
+#: The rule of the damping-fit route, as ``campaign.json`` states it.
+DAMPING_RULE = (
+    "median zero of the critical mode's damping fitted linear and quadratic in airspeed and "
+    "in dynamic pressure; interval: union of the forms' 95 % intervals over the damping "
+    "scatter and their leave-one-out zeros; refused when the critical mode is identified in "
+    f"fewer than 3 runs, when a form has no zero, or beyond {EXTRAPOLATION_LIMIT:g} x the "
+    "highest airspeed used"
+)
+
+#: The rule of the flutter-margin route, as ``campaign.json`` states it.
+MARGIN_RULE = (
+    "median zero of the Zimmerman-Weissenburger margin fitted linear and quadratic in dynamic "
+    "pressure; interval: union of the forms' 95 % intervals over the damping scatter and their "
+    "leave-one-out zeros; refused when the critical and partner modes are identified together "
+    "in fewer than 3 runs or not in the highest-airspeed run, when a form has no zero, or "
+    f"beyond {EXTRAPOLATION_LIMIT:g} x the highest airspeed used"
+)
+
+
+def damping_route(
+    V: np.ndarray, crit: list[dict | None], rng: Any, draws: int = 400
+) -> dict[str, Any]:
+    """Flutter speed where the critical mode's damping, extrapolated, reaches zero.
+
+    Every form of :data:`DAMPING_FORMS` is fitted to the identified dampings (on all runs,
+    and leaving each out); the speed is the median of the forms' zeros, the interval the
+    union of their 95 % Monte-Carlo intervals over the damping scatter (from each mode's
+    interval) and of the leave-one-out zeros - the model-form error of an assumed curve,
+    not only the scatter. The route refuses (speed None, ``note`` says why) as
+    :data:`DAMPING_RULE` states.
+
+    Parameters
+    ----------
+    V : ndarray, shape (n,)
+        Airspeeds of the runs (m/s).
+    crit : list of dict or None
+        Per run, the identified critical mode (``damping``, ``damping_low``,
+        ``damping_high``) or None.
+    rng : numpy.random.Generator
+        Random numbers of the Monte Carlo.
+    draws : int
+        Monte-Carlo draws per form.
+
+    Returns
+    -------
+    dict
+        ``speed`` (None when refused), ``interval``, ``forms``, ``leave_one_out``,
+        ``runs_used``, ``rule`` and, when refused, ``note``.
+
+    Examples
+    --------
+    >>> V = np.array([20.0, 25.0, 30.0, 35.0])
+    >>> ms = [{"damping": z, "damping_low": z - 1e-3, "damping_high": z + 1e-3}
+    ...       for z in 0.04 * (1 - (V / 40.0) ** 2)]
+    >>> r = damping_route(V, ms, np.random.default_rng(0))
+    >>> r["interval"][0] < 40.0 < r["interval"][1]
+    True
+    """
+    ok = [i for i, m in enumerate(crit) if m is not None]
+    out: dict[str, Any] = {"speed": None, "interval": [None, None], "rule": DAMPING_RULE}
+    out["runs_used"] = len(ok)
+    if len(ok) < 3:
+        return {**out, "note": "the critical mode was identified in fewer than 3 runs"}
+    z = np.array([crit[i]["damping"] for i in ok])
+    sz = np.array([_sd(crit[i]) for i in ok])
+    sz = np.where(np.isfinite(sz), sz, np.nanmax(np.where(np.isfinite(sz), sz, 0.05)))
+    Vo = np.asarray(V, float)[ok]
+    spread = _form_spread(Vo, z, sz, DAMPING_FORMS, rng, draws)
+    out.update(forms=spread["forms"], leave_one_out=spread["leave_one_out"])
+    why = _refusal(float(Vo.max()), spread, "damping")
+    if why:
+        return {**out, "note": why}
+    return {**out, "speed": spread["speed"], "interval": spread["interval"]}
+
+
+def _lam(m: dict, z: float | None = None) -> complex:
+    z = m["damping"] if z is None else z
+    w = 2 * np.pi * m["frequency_hz"]
+    return complex(-z * w, w * np.sqrt(max(1 - z**2, 1e-12)))
+
+
+def margin_route(
+    V: np.ndarray,
+    crit: list[dict | None],
+    part: list[dict | None],
+    rho: float,
+    rng: Any,
+    draws: int = 400,
+) -> dict[str, Any]:
+    """Flutter speed where the Zimmerman-Weissenburger margin, extrapolated, reaches zero.
+
+    The margin (:func:`~wingrom.estimation.flutter_margin`) of the critical mode and its
+    partner at every run where both are identified; every form of :data:`MARGIN_FORMS`
+    (the classical one is quadratic in dynamic pressure, exact for a binary system with
+    quasi-steady aerodynamics) is fitted on all those runs and leaving each out. Speed,
+    interval and refusal as :func:`damping_route`, by :data:`MARGIN_RULE`.
+
+    Parameters
+    ----------
+    V : ndarray, shape (n,)
+        Airspeeds of the runs (m/s).
+    crit, part : list of dict or None
+        Per run, the identified critical and partner modes (``frequency_hz``,
+        ``damping``, ``damping_low``, ``damping_high``) or None.
+    rho : float
+        Air density (kg/m^3), for the dynamic pressure (the zero does not depend on it).
+    rng : numpy.random.Generator
+        Random numbers of the Monte Carlo.
+    draws : int
+        Monte-Carlo draws per form.
+
+    Returns
+    -------
+    dict
+        As :func:`damping_route`.
+
+    References
+    ----------
+    Zimmerman and Weissenburger (1964).
+
+    Examples
+    --------
+    >>> V = np.array([20.0, 25.0, 30.0])
+    >>> one = {"frequency_hz": 5.0, "damping": 0.02, "damping_low": 0.01, "damping_high": 0.03}
+    >>> margin_route(V, [one, None, one], [one] * 3, 1.225, np.random.default_rng(0))["note"]
+    'the critical and partner modes were identified together in fewer than 3 runs'
+    """
+    V = np.asarray(V, float)
+    ok = [i for i in range(V.size) if crit[i] is not None and part[i] is not None]
+    ok = [i for i in ok if crit[i] is not part[i]]
+    out: dict[str, Any] = {"speed": None, "interval": [None, None], "rule": MARGIN_RULE}
+    out["runs_used"] = len(ok)
+    if len(ok) < 3:
+        note = "the critical and partner modes were identified together in fewer than 3 runs"
+        return {**out, "note": note}
+    if ok[-1] != int(np.argmax(V)):
+        return {
+            **out,
+            "note": "the critical and partner modes were not both identified in the "
+            "highest-airspeed run",
+        }
+    Vo = V[ok]
+
+    def _margins(noise: bool) -> np.ndarray:
+        F = []
+        for i in ok:
+            lams = []
+            for m in (crit[i], part[i]):
+                s = _sd(m)
+                dz = s * rng.standard_normal() if noise and np.isfinite(s) else 0.0
+                lams.append(_lam(m, m["damping"] + dz))
+            try:
+                F.append(est.flutter_margin(*lams))
+            except WingromError:
+                F.append(np.nan)
+        return np.array(F)
+
+    F = _margins(False)
+    if not np.all(np.isfinite(F)):
+        return {**out, "note": "a run's two modes are not damped on the whole: no margin"}
+    # the margin's scatter from the dampings', by Monte Carlo at each run
+    sF = np.nanstd(np.array([_margins(True) for _ in range(draws)]), axis=0)
+    scale = float(np.max(np.abs(F)))
+    spread = _form_spread(Vo, F / scale, sF / scale, MARGIN_FORMS, rng, draws)
+    out.update(forms=spread["forms"], leave_one_out=spread["leave_one_out"])
+    why = _refusal(float(Vo.max()), spread, "margin")
+    if why:
+        return {**out, "note": why}
+    return {**out, "speed": spread["speed"], "interval": spread["interval"]}
 
 
 def critical_branches(wf: WingFile, speeds: np.ndarray) -> tuple[Any, int, int]:
@@ -596,81 +839,20 @@ def predict(wf: WingFile, points: list[dict], seed: int = 0) -> dict[str, Any]:
         return rows
 
     # (a) damping extrapolation of the critical mode (SSI, else the two-step modes)
-    for method in ("ssi", "two_step"):
-        cm = _series(crit_f, method)
-        ok = [i for i, m in enumerate(cm) if m is not None]
-        if len(ok) >= 3:
-            z = np.array([cm[i]["damping"] for i in ok])
-            sz = np.array([(cm[i]["damping_high"] - cm[i]["damping_low"]) / 3.92 for i in ok])
-            sz = np.where(np.isfinite(sz), sz, np.nanmax(np.where(np.isfinite(sz), sz, 0.05)))
-            sp = _quadratic_root(V[ok], z)
-            mc = np.array(
-                [_quadratic_root(V[ok], z + sz * rng.standard_normal(z.size)) for _ in range(400)]
-            )
-            by["damping_fit"] = {
-                "speed": sp,
-                "interval": _interval(mc),
-                "modes": method,
-                "runs_used": len(ok),
-            }
-            break
-    else:
-        by["damping_fit"] = {
-            "speed": None,
-            "interval": [None, None],
-            "note": "the critical mode was identified in fewer than 3 runs",
-        }
+    by["damping_fit"] = damping_route(V, _series(crit_f, "ssi"), rng)
+    if by["damping_fit"]["speed"] is None:
+        two = damping_route(V, _series(crit_f, "two_step"), rng)
+        if two["speed"] is not None or two.get("runs_used", 0) > by["damping_fit"].get(
+            "runs_used", 0
+        ):
+            by["damping_fit"] = two
     # (b) Zimmerman-Weissenburger margin of the critical mode and its partner
-    by["flutter_margin"] = {
-        "speed": None,
-        "interval": [None, None],
-        "note": "the partner mode was identified in fewer than 3 runs",
-    }
     for method in ("ssi", "two_step"):
-        cm, pm = _series(crit_f, method), _series(part_f, method)
-        ok = [
-            i
-            for i in range(len(points))
-            if cm[i] is not None and pm[i] is not None and cm[i] is not pm[i]
-        ]
-        if len(ok) < 3:
-            continue
-
-        def _lam(m: dict) -> complex:
-            w = 2 * np.pi * m["frequency_hz"]
-            return complex(-m["damping"] * w, w * np.sqrt(max(1 - m["damping"] ** 2, 1e-12)))
-
-        try:
-            F = [est.flutter_margin(_lam(cm[i]), _lam(pm[i])) for i in ok]
-            sp = est.flutter_speed_from_margin(V[ok], F, rho)
-        except WingromError as exc:
-            by["flutter_margin"] = {"speed": None, "interval": [None, None], "note": str(exc)}
+        r = margin_route(V, _series(crit_f, method), _series(part_f, method), rho, rng)
+        if method == "ssi" or r["speed"] is not None:
+            by["flutter_margin"] = r
+        if r["speed"] is not None:
             break
-        mc = []
-        for _ in range(200):
-            Fs = []
-            for i in ok:
-                a, b = dict(cm[i]), dict(pm[i])
-                for m in (a, b):
-                    s = (m["damping_high"] - m["damping_low"]) / 3.92
-                    m["damping"] = (
-                        m["damping"] + (s if np.isfinite(s) else 0.0) * rng.standard_normal()
-                    )
-                try:
-                    Fs.append(est.flutter_margin(_lam(a), _lam(b)))
-                except WingromError:
-                    Fs.append(np.nan)
-            try:
-                mc.append(est.flutter_speed_from_margin(V[ok], Fs, rho))
-            except WingromError:
-                mc.append(np.nan)
-        by["flutter_margin"] = {
-            "speed": sp,
-            "interval": _interval(np.array(mc)),
-            "modes": method,
-            "runs_used": len(ok),
-        }
-        break
     # (c) the model updated to every identified SSI mode
     try:
         data = [
@@ -684,6 +866,8 @@ def predict(wf: WingFile, points: list[dict], seed: int = 0) -> dict[str, Any]:
         if v.get("speed") is not None and not np.isfinite(v["speed"]):
             v["speed"] = None
             v.setdefault("note", "the fit has no zero above the highest airspeed")
+        if v.get("speed") is None:
+            v["interval"] = [None, None]
         v["interval"] = [
             None if x is None or not np.isfinite(x) else float(x) for x in v["interval"]
         ]

@@ -1,8 +1,9 @@
 """A synthetic wind-tunnel campaign: a wing file, a camera, and runs under turbulence.
 
 Used by ``scripts/synthetic_campaign.py`` and the tests: the wing's marker motion under
-random forces (:func:`simulate_markers`), its pixels through a camera with lens
-distortion (:func:`project`), and the files the experiment commands read.
+random forces (:func:`simulate_markers`), its pixels through a camera with lens distortion
+(:func:`project`, :func:`lens_camera`), checkerboard images rendered through that lens
+(:func:`write_board_images`), and the files the experiment commands read.
 """
 
 from __future__ import annotations
@@ -92,6 +93,111 @@ def camera(width: int = 640, height: int = 480, rate: float = 200.0) -> est.Came
         height=height,
         rate=rate,
     )
+
+
+#: The lens of the synthetic campaign's camera (OpenCV ``k1, k2, p1, p2, k3``): barrel
+#: distortion of a short lens, with a little decentring.
+LENS_DIST = np.array([-0.15, 0.05, 5e-4, -3e-4, 0.0])
+
+
+def lens_camera(width: int = 640, height: int = 480, rate: float = 200.0) -> est.Camera:
+    """:func:`camera` with unequal focal lengths, an offset centre and :data:`LENS_DIST`.
+
+    The camera the synthetic campaign is filmed with: ``fx = 0.75 width``,
+    ``fy = 0.996 fx``, principal point 2 px right of and 4 px above the image centre.
+
+    Parameters
+    ----------
+    width, height : int
+        Image size (px).
+    rate : float
+        Frame rate (frames/s).
+
+    Returns
+    -------
+    Camera
+        Posed as :func:`camera`, with ``dist = LENS_DIST``.
+
+    Examples
+    --------
+    >>> c = lens_camera()
+    >>> float(c.dist[0]), float(c.K[0, 2])
+    (-0.15, 322.0)
+    """
+    c = camera(width, height, rate)
+    K = c.K.copy()
+    K[1, 1] *= 0.996
+    K[0, 2] += 2.0
+    K[1, 2] -= 4.0
+    return replace(c, K=K, dist=LENS_DIST.copy())
+
+
+def write_board_images(
+    folder: str | Path,
+    cam: est.Camera,
+    n: int,
+    *,
+    board: tuple[int, int] = (9, 6),
+    square: float = 0.025,
+    noise: float = 1.5,
+    seed: int = 0,
+) -> list[Path]:
+    """Render ``n`` views of a checkerboard through ``cam``'s lens as PNG files.
+
+    :func:`~wingrom.vision.calibration.board_poses` places the board,
+    :func:`~wingrom.vision.calibration.render_board` draws it; the images are what
+    ``wingrom calibrate`` reads.
+
+    Parameters
+    ----------
+    folder : str or Path
+        Existing folder.
+    cam : Camera
+        Intrinsics, lens and image size (its pose is ignored).
+    n : int
+        Number of images.
+    board : tuple of int
+        Inner corners ``(columns, rows)``.
+    square : float
+        Side of a square (m).
+    noise : float
+        Sensor noise (grey levels).
+    seed : int
+        Seed of the views and the noise.
+
+    Returns
+    -------
+    list of Path
+        ``board_00.png`` ...
+
+    Raises
+    ------
+    FileFormatError
+        If OpenCV cannot encode an image.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> c = replace(lens_camera(160, 120), dist=np.zeros(5))
+    >>> [p.name for p in write_board_images(tempfile.mkdtemp(), c, 1, board=(4, 3))]
+    ['board_00.png']
+    """
+    import cv2
+
+    from ..errors import FileFormatError
+    from ..files import write_with
+    from ..vision.calibration import board_poses, render_board
+
+    folder = Path(folder)
+    out = []
+    for k, view in enumerate(board_poses(cam, board, square, n, seed=seed)):
+        img = render_board(view, board, square, noise=noise, seed=1000 * seed + k)
+        ok, buf = cv2.imencode(".png", img)
+        if not ok:
+            raise FileFormatError(f"folder: OpenCV cannot encode board image {k} as PNG")
+        data = buf.tobytes()
+        out.append(write_with(folder / f"board_{k:02d}.png", lambda fh, b=data: fh.write(b)))
+    return out
 
 
 def camera_toml(cam: est.Camera, dist: np.ndarray, rms_px: float = 0.0) -> str:
