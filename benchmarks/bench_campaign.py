@@ -1,8 +1,9 @@
 """End-to-end frames/s of ``wingrom campaign`` against decoding the same videos, one core.
 
 A synthetic campaign (:mod:`wingrom.experiments.synthetic`: five runs at 0.45-0.87 of the
-flutter speed, 640 x 480 Motion-JPEG at 200 frames/s, sensor noise 1.5 grey levels) is
-rendered once; then, in the same process and one thread (BLAS and OpenCV):
+flutter speed, 640 x 480 Motion-JPEG at 200 frames/s, sensor noise 1.5 grey levels, filmed
+through a lens with k1 = -0.15, the camera file from ``wingrom calibrate`` on 12 rendered
+board images) is rendered once; then, in the same process and one thread (BLAS and OpenCV):
 
 * ``decode`` - every frame of every video read and converted to grey, nothing else (the
   floor for a compressed file);
@@ -123,6 +124,7 @@ def _main() -> None:
         "load_average": os.getloadavg()[0],
         "flutter_speed": doc["flutter"]["speed"],
         "true_flutter_speed": truth["flutter_speed"],
+        "calibration": truth["calibration"],
         "comparison": compare(doc, truth),
         **_meta(" ".join(["python", *sys.argv])),
     }

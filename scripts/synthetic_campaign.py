@@ -195,6 +195,7 @@ def compare(doc: dict, truth: dict) -> dict:
             "speed": s,
             "error_pct": None if s is None else 100 * (s / vf - 1),
             "interval": v.get("interval"),
+            "note": v.get("note"),
             "contains_truth": None
             if s is None or None in v.get("interval", [None])
             else bool(v["interval"][0] <= vf <= v["interval"][1]),
