@@ -10,10 +10,17 @@ not redo them.
 
 The flutter speed is then predicted by three routes:
 
-* ``damping_fit`` - a quadratic fit of the critical mode's damping over airspeed and its
-  zero above the data (Dimitriadis and Cooper 2001);
+* ``damping_fit`` - the critical mode's damping fitted linear and quadratic in airspeed
+  and in dynamic pressure, the median of the zeros above the data (Dimitriadis and Cooper
+  2001; :func:`damping_route`);
 * ``flutter_margin`` - the Zimmerman-Weissenburger margin of the critical mode and its
-  partner, fitted quadratically in dynamic pressure (needs both modes identified);
+  partner, fitted linear and quadratic in dynamic pressure (:func:`margin_route`).
+
+Both extrapolations carry the spread over their fit forms and leave-one-out fits in
+their interval, and refuse (speed null, the reason in ``note``) by the rules
+:data:`DAMPING_RULE` and :data:`MARGIN_RULE` - among them, an interval reaching beyond
+:data:`EXTRAPOLATION_LIMIT` times the highest airspeed used. The third route:
+
 * ``model_updated`` - the wing file's model with stiffness, inertia and damping factors
   fitted to every identified frequency and damping ratio of all runs (weighted least
   squares; factor covariance from the Jacobian), and its flutter speed
