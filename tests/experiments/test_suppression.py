@@ -97,6 +97,49 @@ def test_every_saved_controller_is_stable_on_its_plant(run):
         assert radius < 1, (V, radius, np.max(np.abs(np.linalg.eigvals(Ad))))
 
 
+def _control_margins(plant, k):
+    """Gain (dB) and phase (deg) margins of the saved loop by python-control alone.
+
+    The loop broken at the flap command, ``L = -s K P`` (``u = s K y``; python-control's
+    margins are those of negative feedback), the frequency response by python-control's
+    state-space evaluation, the margins by ``stability_margins`` on that response.
+    """
+    import control
+
+    outs, ins = p_str(plant["output_names"]), p_str(plant["input_names"])
+    rows = [outs.index(name) for name in p_str(k["input_names"])]
+    cols = [ins.index(name) for name in p_str(k["output_names"])]
+    dt = float(k["dt"])
+    G = control.c2d(
+        control.ss(plant["A"], plant["B"][:, cols], plant["C"][rows], 0), dt, method="zoh"
+    )
+    K = control.ss(k["A"], k["B"], k["C"], k["D"], dt)
+    L = -int(k["feedback_sign"]) * control.series(G, K)
+    w = np.logspace(-1, np.log10(0.999 * np.pi / dt), 4000)
+    resp = control.frequency_response(L, w)
+    gm, pm, *_ = control.stability_margins(control.frd(resp.complex.ravel(), w), returnall=True)
+    gains = [abs(20 * np.log10(g)) for g in np.atleast_1d(gm) if np.isfinite(g) and g > 0]
+    phases = [abs(p) for p in np.atleast_1d(pm) if np.isfinite(p)]
+    return min(gains, default=np.inf), min(phases, default=np.inf)
+
+
+def test_envelope_margins_hold_by_an_independent_computation(run):
+    """>= 6 dB and >= 45 deg at 0.5, 0.8, 1.0, 1.1, 1.2 x, from the saved files alone."""
+    out, _, s = run
+    vf = s["open_loop_flutter_speed"]
+    for row in s["envelope"]:
+        V = min(s["speeds_analysed"], key=lambda v, f=row["factor"]: abs(v - f * vf))
+        assert abs(V - row["factor"] * vf) < 1e-2
+        gm, pm = _control_margins(
+            np.load(out / f"plant_{V:g}.npz"), np.load(out / f"controller_{V:g}.npz")
+        )
+        print(
+            f"{row['factor']}: {gm:.2f} dB {pm:.1f} deg ({row['gain_db']:.2f}, {row['phase_deg']:.1f})"
+        )
+        assert gm >= 6.0 and pm >= 45.0, (row["factor"], gm, pm)
+        assert abs(gm - row["gain_db"]) < 0.1 and abs(pm - row["phase_deg"]) < 0.5
+
+
 def test_bad_vision_keys_are_named(tmp_path):
     from wingrom.errors import ConfigError
 
@@ -168,22 +211,25 @@ def test_exported_schedule_compiles_and_reproduces_each_controller(run):
         k = np.load(folder / "controller.npz")
         plant = np.load(out / f"plant_{V:g}.npz")
         ys = _measurements(plant, k, 10_000)
-        # the saved map on the loop's measurements, in extended precision (the reference)
-        # and in numpy's double precision (what double arithmetic achieves on this map)
+        # the reference: the saved map on the loop's measurements in extended precision
+        # (numpy's long double); beside it, what double arithmetic on the saved realisation
+        # achieves, and what rounding the measurements to single precision alone costs
         sign = int(k["feedback_sign"])
-        ref, ref_np = (
-            _run_map(*(k[key].astype(dtype) for key in "ABCD"), sign, ys.astype(dtype))
-            for dtype in (np.longdouble, float)
-        )
+        mats = [k[key] for key in "ABCD"]
+        ld = np.longdouble
+        ref = _run_map(*(M.astype(ld) for M in mats), sign, ys.astype(ld))
+        ref_f = _run_map(*(M.astype(ld) for M in mats), sign, ys.astype(np.float32).astype(ld))
         scale = np.max(np.abs(ref))
         assert scale > 0
-        numpy_err = np.max(np.abs(ref_np - ref)) / scale
+        numpy_err = np.max(np.abs(_run_map(*mats, sign, ys) - ref)) / scale
+        rounding_err = np.max(np.abs(ref_f - ref)) / scale
         ny, nu = ys.shape[1], ref.shape[1]
-        # double: within 3x numpy's own rounding (1e-13 to 3e-12 on these maps); float:
-        # y rounded to single precision, amplified by these controllers' gains
-        for prefix, rtol in (
-            ("wingrom_controller", max(1e-12, 3 * numpy_err)),
-            ("wingrom_controller_f", 1e-3),
+        # double: 1e-12 of the reference. float: its inputs are single precision, so its
+        # reference is the exact map on the rounded measurements; its own arithmetic on
+        # these controllers reaches 2e-4 (docs/suppression.md)
+        for prefix, rtol, target in (
+            ("wingrom_controller", 1e-12, ref),
+            ("wingrom_controller_f", 1e-3, ref_f),
         ):
             so, ctype = build(folder, prefix)
             getattr(so, f"{prefix}_reset")()
@@ -193,6 +239,9 @@ def test_exported_schedule_compiles_and_reproduces_each_controller(run):
                 y_buf[:] = [float(v) for v in y]
                 getattr(so, f"{prefix}_step")(y_buf, u_buf)
                 got[i] = u_buf[:]
-            err = np.max(np.abs(got - ref)) / scale
+            err = np.max(np.abs(got - target)) / scale
             assert err < rtol, (sub, prefix, err)
-            print(f"{sub} {prefix}: {err:.2e} (numpy double {numpy_err:.2e})")
+            print(
+                f"{sub} {prefix}: {err:.2e} (numpy double on the saved realisation "
+                f"{numpy_err:.2e}; measurements rounded to float alone {rounding_err:.2e})"
+            )

@@ -31,7 +31,7 @@ from ..suppression.analysis import (
     margins,
     spectral_radius,
 )
-from ..suppression.design import Controller, lqg
+from ..suppression.design import Controller, lead, lqg
 from ..suppression.export import export, export_schedule, schedule_folder
 from ..suppression.plant import camera_plant
 from ..suppression.schedule import InterpolatedSchedule, interpolated_schedule
@@ -260,8 +260,15 @@ def _interpolated(
     recovery = cfg.schedule_recovery or (cfg.recovery,) * nf
     effort = cfg.schedule_effort_weight or (cfg.effort_weight,) * nf
 
-    def design(rom: Any, recovery: float, effort: float) -> Controller:
-        return lqg(
+    leads = (
+        list(
+            zip(cfg.schedule_lead_gain, cfg.schedule_lead_zero, cfg.schedule_lead_pole, strict=True)
+        )
+        or [None] * nf
+    )
+
+    def design(rom: Any, recovery: float, effort: float, filt: Any) -> Controller:
+        k = lqg(
             rom,
             1.0 / cfg.frame_rate,
             effort_weight=effort,
@@ -269,10 +276,11 @@ def _interpolated(
             recovery=recovery,
             max_order=n,
         )
+        return k if filt is None else lead(k, *filt)
 
     designs = [
-        functools.partial(design, recovery=r, effort=e)
-        for r, e in zip(recovery, effort, strict=True)
+        functools.partial(design, recovery=r, effort=e, filt=f)
+        for r, e, f in zip(recovery, effort, leads, strict=True)
     ]
     speeds = np.round(np.asarray(cfg.schedule_factors, float) * vf, 6)
     sched = interpolated_schedule(
@@ -296,6 +304,7 @@ def _interpolated(
         order=cfg.schedule_order,
         recovery=list(recovery),
         effort_weight=list(effort),
+        lead=[None if f is None else list(f) for f in leads],
         basis_speed=cfg.schedule_reference * vf,
         design_speeds=[float(v) for v in speeds],
         sweep_speeds=[float(v) for v in inside],

@@ -592,6 +592,22 @@ class SuppressionConfig(_Section):
         "LQR flap weight per schedule_factors speed (empty: effort_weight everywhere)",
         may_be_empty=True,
     )
+    schedule_lead_gain: tuple[float, ...] = _key(
+        (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.73, 1.0, 1.0, 1.0),
+        "gain of the lead F = g (z - zero) / (z - pole) on the command, per schedule_factors "
+        "speed (empty: no lead)",
+        may_be_empty=True,
+    )
+    schedule_lead_zero: tuple[float, ...] = _key(
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -0.094, 0.0, 0.0, 0.0),
+        "zero of that lead per schedule_factors speed, in (-1, 1) (zero = pole: none)",
+        may_be_empty=True,
+    )
+    schedule_lead_pole: tuple[float, ...] = _key(
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -0.55, 0.0, 0.0, 0.0),
+        "pole of that lead per schedule_factors speed, in (-1, 1)",
+        may_be_empty=True,
+    )
     gust_scale: float = _key(
         0.05, "CS-25 1-cos gusts: model / full-scale length (0.25 m chord / 5 m MAC)"
     )
@@ -643,7 +659,12 @@ class SuppressionConfig(_Section):
                 if not isinstance(v, tuple | list):
                     raise self._bad(key, f"must be a list of numbers, got {v!r}", source)
                 for x in v:
-                    number(key, x, 0.0, False)
+                    if key in ("schedule_lead_zero", "schedule_lead_pole"):
+                        number(key, x, -1.0, False)
+                        if not x < 1.0:
+                            raise self._bad(key, f"must lie in (-1, 1), got {x!r}", source)
+                    else:
+                        number(key, x, 0.0, False)
         if not 0.0 < self.hinge < 1.0:
             raise self._bad(
                 "hinge", f"a chord fraction strictly between 0 and 1, got {self.hinge!r}", source
@@ -668,7 +689,15 @@ class SuppressionConfig(_Section):
                 f"a schedule needs at least two distinct airspeeds > 0, got {list(factors)}",
                 source,
             )
-        for key in ("schedule_recovery", "schedule_effort_weight"):
+        lead_keys = ("schedule_lead_gain", "schedule_lead_zero", "schedule_lead_pole")
+        if len({bool(getattr(self, key)) for key in lead_keys}) != 1:
+            raise self._bad(
+                "schedule_lead_gain",
+                "schedule_lead_gain, schedule_lead_zero and schedule_lead_pole are given "
+                "together or all left empty",
+                source,
+            )
+        for key in ("schedule_recovery", "schedule_effort_weight", *lead_keys):
             per = getattr(self, key)
             if per and len(per) != len(self.schedule_factors):
                 raise self._bad(

@@ -17,6 +17,6 @@ Examples
 (2, 1, 1)
 """
 
-from .design import Controller, lqg
+from .design import Controller, lead, lqg
 
-__all__ = ["Controller", "lqg"]
+__all__ = ["Controller", "lead", "lqg"]

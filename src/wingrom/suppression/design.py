@@ -471,3 +471,62 @@ def lqg(
             noise_cov=Rv,
         ),
     )
+
+
+def lead(ctrl: Controller, gain: float, zero: float, pole: float) -> Controller:
+    """The controller followed by ``F(z) = gain (z - zero) / (z - pole)`` on its command.
+
+    A first-order discrete lead (``|zero| > |pole|`` on the positive side) adds phase at
+    the loop's gain crossover where the LQG/LTR family cannot (its recovery is limited
+    by the one-frame delay of the predictor). Realised with one more state ``xf``::
+
+        xc+ = A xc + B y,   xf+ = pole xf + C xc,   u = gain (C xc + (pole - zero) xf),
+
+    so ``D = 0`` stays (the command of frame ``k`` still uses frames ``<= k - 1``).
+    ``gain = 1, zero = pole = 0`` is the identity (``F = z / z``); designs of one
+    schedule share this state layout, so their realisations interpolate.
+
+    Parameters
+    ----------
+    ctrl : Controller
+        A single-command controller with ``D = 0``.
+    gain : float
+        ``F``'s gain (> 0).
+    zero, pole : float
+        Real zero and pole of ``F``, inside the unit circle.
+
+    Returns
+    -------
+    Controller
+        One state more; ``plant`` is ``None`` (its state is no longer the predictor of
+        the design model), ``meta["lead"] = (gain, zero, pole)``.
+
+    Raises
+    ------
+    WingromError
+        For a controller with several commands or ``D != 0`` (``ctrl``), a gain that
+        is not a finite number > 0 (``gain``), a zero or pole outside ``(-1, 1)``.
+
+    Examples
+    --------
+    >>> k = Controller(np.array([[0.5]]), np.ones((1, 1)), np.ones((1, 1)), np.zeros((1, 1)),
+    ...                0.01, ("y",), ("u",), None)
+    >>> same = lead(k, 1.0, 0.0, 0.0)
+    >>> same.n, same.C.tolist()
+    (2, [[1.0, 0.0]])
+    """
+    if ctrl.C.shape[0] != 1 or np.any(ctrl.D):
+        raise WingromError("ctrl: the lead filter takes one command and D = 0")
+    gain = positive_float(gain, "gain")
+    for name, v in (("zero", zero), ("pole", pole)):
+        if not (isinstance(v, int | float) and -1.0 < float(v) < 1.0):
+            raise WingromError(f"{name}: must lie inside the unit circle (-1, 1), got {v!r}")
+    n, p = ctrl.A.shape[0], ctrl.B.shape[1]
+    A = np.block([[ctrl.A, np.zeros((n, 1))], [ctrl.C, np.array([[float(pole)]])]])
+    B = np.vstack([ctrl.B, np.zeros((1, p))])
+    C = gain * np.hstack([ctrl.C, np.array([[float(pole) - float(zero)]])])
+    meta = dict(ctrl.meta)
+    meta["lead"] = (gain, float(zero), float(pole))
+    return Controller(
+        A, B, C, np.zeros((1, p)), ctrl.dt, ctrl.input_names, ctrl.output_names, None, meta
+    )

@@ -12,10 +12,11 @@ uses the frames up to ``k - 1`` only: one frame of computational delay.
 The C code has fixed-size arrays, no allocation and no function of the C library at all (only
 multiplications and additions), so it compiles for a bare-metal target as well as a desktop.
 The coefficients are printed with 17 significant digits (double) or 9 (float), which round-trips
-every IEEE value exactly. The double variant uses the saved realisation as it is; the float
-variant the real Schur basis of ``A`` in increment form (``xc+ = xc + (T - I) xc + B' y``),
-since single-precision coefficients of a slow pole ``a`` near 1 would otherwise change the
-controller's low-frequency gain by ``eps / (1 - a)``. A measurement the camera lost must be
+every IEEE value exactly. Both variants use the real Schur basis of ``A`` in increment form
+(``xc+ = xc + (T - I) xc + B' y``, ``u = C' xc``; the same input-output map as the saved
+realisation): coefficients of a slow pole ``a`` near 1 would otherwise change the
+controller's low-frequency gain by ``eps / (1 - a)``, and the saved realisation of an
+ill-conditioned controller loses digits in its own arithmetic. A measurement the camera lost must be
 replaced by the caller (for example by the prediction ``H xc``); the Python controller's
 re-solved gains for subsets of markers are not part of the exported map.
 
@@ -246,22 +247,21 @@ def _c_array(name: str, M: np.ndarray, ctype: str, digits: int, suffix: str) -> 
 def _c_sources(m: DiscreteMap, ctype: str, prefix: str) -> tuple[str, str]:
     float32 = ctype == "float"
     digits, suffix = (8, "f") if float32 else (16, "")  # %.{d}e gives d+1 significant digits
-    A, B, C, D = (m.A, m.B, m.C, m.D)
+    # The real Schur basis (orthogonal, so no conditioning is lost) in increment form
+    # x+ = x + (T - I) x + B y, in both precisions. A slow pole a near 1 is then stored
+    # as a - 1 to full relative precision; stored as a, its rounding alone moves the
+    # controller's low-frequency gain by eps / (1 - a). On the wing's scheduled
+    # controllers this form reproduces the map in double to < 1e-12 over 10,000
+    # frames, where the saved realisation run in double does not (up to 7e-12).
+    T, Z = sla.schur(m.A, output="real")
+    A, B, C, D = T - np.eye(T.shape[0]), Z.T @ m.B, m.C @ Z, m.D
     if float32:
-        # Single precision: the real Schur basis (orthogonal, so no conditioning is lost)
-        # in increment form x+ = x + (T - I) x + B y. A slow pole a near 1 is then stored
-        # as a - 1 to full relative precision; stored as a, its rounding alone moves the
-        # controller's low-frequency gain by eps / (1 - a).
-        T, Z = sla.schur(A, output="real")
-        A, B, C = T - np.eye(T.shape[0]), Z.T @ B, C @ Z
         A, B, C, D = (x.astype(np.float32) for x in (A, B, C, D))
     nx, ny, nu = m.shape
     guard = prefix.upper() + "_H"
     realization = (
         "\n * Realisation: real Schur basis x = Z' x_saved, increment form x = x + (A x + B y)"
-        "\n * with A = T - I (the same input-output map, better conditioned in float)."
-        if float32
-        else ""
+        "\n * with A = T - I (the same input-output map as the saved one, better conditioned)."
     )
     names_in = "\n".join(f" *   y[{i}] {s}" for i, s in enumerate(m.input_names))
     names_out = "\n".join(f" *   u[{i}] {s}" for i, s in enumerate(m.output_names))
@@ -269,7 +269,7 @@ def _c_sources(m: DiscreteMap, ctype: str, prefix: str) -> tuple[str, str]:
  *
  * Each frame: {prefix}_step(y, u) writes the command u of this frame from the
  * measurement y, then updates the state:
- *   u = ({m.feedback_sign:+d}) * (C x + D y);   x = A x + B y.
+ *   u = ({m.feedback_sign:+d}) * (C x + D y);   x = x + (A x + B y).
  * Call {prefix}_reset() once before the first frame (x = 0).
  * Sample period {m.dt!r} s. Every entry of y must be present (no NaN).{realization}
  *
@@ -330,7 +330,7 @@ void {prefix}_step(const {ctype} y[WINGROM_NY], {ctype} u[WINGROM_NU])
         for (j = 0; j < WINGROM_NY; ++j) {{
             acc += B[i][j] * y[j];
         }}
-        xn[i] = {"x[i] + " if float32 else ""}acc;
+        xn[i] = x[i] + acc;
     }}
     for (i = 0; i < WINGROM_NX; ++i) {{
         x[i] = xn[i];
