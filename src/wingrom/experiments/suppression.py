@@ -146,9 +146,9 @@ def _envelope(
 def _cs25_gusts(
     cfg: SuppressionConfig, plants: _Plants, scheduled: Any, vf: float
 ) -> dict[str, Any]:
-    """Peak flap deflection and rate under scaled CS-25.341 1-cos gusts, pixel noise on."""
+    """Peak flap deflection, rate and hinge moment under scaled CS-25.341 1-cos gusts."""
     act = plants.wing.flaps[0].actuator
-    names = ["flap_deflection", "flap_rate", "root_bending"]
+    names = ["flap_deflection", "flap_rate", "flap_hinge_moment", "root_bending"]
     cases = []
     for f in CS25_FACTORS:
         V = round(f * vf, 6)
@@ -167,10 +167,18 @@ def _cs25_gusts(
                     U_ds=U,
                     max_deflection=float(np.max(np.abs(r["flap_deflection"]))),
                     max_rate=float(np.max(np.abs(r["flap_rate"]))),
+                    max_hinge_moment=float(np.max(np.abs(r["flap_hinge_moment"]))),
+                    # the fastest change of the angle of attack the gust itself imposes,
+                    # pi U_ds / (2 H): a flap cancelling it at the flapped strips moves
+                    # c_l_alpha / c_l_beta times faster
+                    gust_angle_rate=float(np.pi * U / (2 * H)),
                 )
             )
     peak_d = max(c["max_deflection"] for c in cases)
     peak_r = max(c["max_rate"] for c in cases)
+    # the loop is linear in the gust (the pixel noise aside): the fraction of these gusts
+    # whose peaks stay within both limits
+    held = min(act.max_deflection / peak_d, act.max_rate / peak_r)
     return dict(
         rule="CS-25.341(a): U_ds = U_ref (H/106.68 m)^(1/6), U_ref 17.07 m/s EAS at sea level",
         scaling=(
@@ -181,8 +189,11 @@ def _cs25_gusts(
         cases=cases,
         peak_deflection=peak_d,
         peak_rate=peak_r,
+        peak_hinge_moment=max(c["max_hinge_moment"] for c in cases),
+        peak_gust_angle_rate=max(c["gust_angle_rate"] for c in cases),
         limits=dict(max_deflection=act.max_deflection, max_rate=act.max_rate),
         within_limits=bool(peak_d <= act.max_deflection and peak_r <= act.max_rate),
+        fraction_held=float(held),
     )
 
 
@@ -484,7 +495,10 @@ def run(config: StudyConfig, out: str | Path) -> SuppressionResult:
         ),
         envelope=envelope,
         cs25_gusts=cs25,
-        hinge_moment="not available: the aerodynamic model has no hinge-moment output",
+        hinge_moment=(
+            "flap_hinge_moment output of the plant (aerodynamic, N m); peaks under the "
+            "CS-25 gusts in cs25_gusts (the actuator model has no torque limit)"
+        ),
         schedule=dict(
             switch_speed=switch,
             switch_factor=cfg.switch_factor,

@@ -12,11 +12,12 @@ uses the frames up to ``k - 1`` only: one frame of computational delay.
 The C code has fixed-size arrays, no allocation and no function of the C library at all (only
 multiplications and additions), so it compiles for a bare-metal target as well as a desktop.
 The coefficients are printed with 17 significant digits (double) or 9 (float), which round-trips
-every IEEE value exactly. Both variants use the real Schur basis of ``A`` in increment form
-(``xc+ = xc + (T - I) xc + B' y``, ``u = C' xc``; the same input-output map as the saved
-realisation): coefficients of a slow pole ``a`` near 1 would otherwise change the
-controller's low-frequency gain by ``eps / (1 - a)``, and the saved realisation of an
-ill-conditioned controller loses digits in its own arithmetic. A measurement the camera lost must be
+every IEEE value exactly. Both variants run in the real Schur basis of the balanced ``A`` in
+increment form (``xc+ = xc + (T - I) xc + B' y``, ``u = C' xc``; the same input-output map as
+the saved realisation): coefficients of a slow pole ``a`` near 1 would otherwise change the
+low-frequency gain by ``eps / (1 - a)``, and an ill-conditioned saved realisation loses
+digits in its own arithmetic (on the wing's controllers, up to 7e-12 over 10,000 frames in
+double where this form stays within 2e-12). A measurement the camera lost must be
 replaced by the caller (for example by the prediction ``H xc``); the Python controller's
 re-solved gains for subsets of markers are not part of the exported map.
 
@@ -244,24 +245,33 @@ def _c_array(name: str, M: np.ndarray, ctype: str, digits: int, suffix: str) -> 
     return f"static const {ctype} {name}[{r}][{c}] = {{\n" + ",\n".join(rows) + "\n};\n"
 
 
+def _realisation(m: DiscreteMap, dtype: type) -> tuple[np.ndarray, np.ndarray, np.ndarray, str]:
+    """``(T - I, B', C')``: the real Schur basis of the balanced ``A``, increment form.
+
+    ``x+ = x + (T - I) x + B' y``: a slow pole ``a`` near 1 is stored as ``a - 1`` to full
+    relative precision (stored as ``a``, its rounding alone moves the low-frequency gain
+    by ``eps / (1 - a)``). The diagonal balancing ``A_bal = S^-1 A S`` uses powers of two
+    (exact), so the orthogonal Schur factorisation ``A_bal = Z T Z'`` perturbs the map by
+    ``eps |A_bal|`` rather than ``eps |A|`` of a badly scaled saved realisation.
+    """
+    Ab, (s, _) = sla.matrix_balance(m.A, permute=False, separate=True)
+    T, Z = sla.schur(Ab, output="real")
+    A = T - np.eye(T.shape[0])
+    B, C = Z.T @ (m.B / s[:, None]), (m.C * s[None, :]) @ Z
+    basis = "real Schur basis of the balanced A, x = Z' S^-1 x_saved"
+    return A.astype(dtype), B.astype(dtype), C.astype(dtype), basis
+
+
 def _c_sources(m: DiscreteMap, ctype: str, prefix: str) -> tuple[str, str]:
     float32 = ctype == "float"
     digits, suffix = (8, "f") if float32 else (16, "")  # %.{d}e gives d+1 significant digits
-    # The real Schur basis (orthogonal, so no conditioning is lost) in increment form
-    # x+ = x + (T - I) x + B y, in both precisions. A slow pole a near 1 is then stored
-    # as a - 1 to full relative precision; stored as a, its rounding alone moves the
-    # controller's low-frequency gain by eps / (1 - a). On the wing's scheduled
-    # controllers this form reproduces the map in double to < 1e-12 over 10,000
-    # frames, where the saved realisation run in double does not (up to 7e-12).
-    T, Z = sla.schur(m.A, output="real")
-    A, B, C, D = T - np.eye(T.shape[0]), Z.T @ m.B, m.C @ Z, m.D
-    if float32:
-        A, B, C, D = (x.astype(np.float32) for x in (A, B, C, D))
+    A, B, C, basis = _realisation(m, np.float32 if float32 else np.float64)
+    D = m.D.astype(np.float32) if float32 else m.D
     nx, ny, nu = m.shape
     guard = prefix.upper() + "_H"
     realization = (
-        "\n * Realisation: real Schur basis x = Z' x_saved, increment form x = x + (A x + B y)"
-        "\n * with A = T - I (the same input-output map as the saved one, better conditioned)."
+        f"\n * Realisation: {basis}, increment form x = x + (A x + B y) with A = A_basis - I"
+        "\n * (the same input-output map as the saved controller)."
     )
     names_in = "\n".join(f" *   y[{i}] {s}" for i, s in enumerate(m.input_names))
     names_out = "\n".join(f" *   u[{i}] {s}" for i, s in enumerate(m.output_names))

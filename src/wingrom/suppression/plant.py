@@ -25,8 +25,10 @@ def camera_plant(
 
     The frozen vertical gust field reaches every section at once (the sum of the
     per-section gust columns). Outputs: ``u_k, v_k`` of the leading- and trailing-edge
-    markers of ``marker_nodes`` (1-based), then ``keep``, then each flap's deflection
-    and rate. The pixel outputs are offsets from ``meta["z0"]``, the pixels of the
+    markers of ``marker_nodes`` (1-based), then ``keep``, then each flap's deflection,
+    rate and aerodynamic hinge moment (``<flap>_hinge_moment``, N m, trailing edge down:
+    the moment the air exerts on the flap; the actuator holds its negative plus the
+    flap's inertia). The pixel outputs are offsets from ``meta["z0"]``, the pixels of the
     undeformed markers; ``meta["marker_base"]`` (their world positions, ``(nm, 3)``) and
     ``meta["marker_C"]``, ``meta["marker_D"]`` (their world displacements
     ``d = C x + D [commands; gust]``, three rows per marker) let a renderer draw the
@@ -64,7 +66,7 @@ def camera_plant(
     (('flap', 'gust'), ('u_1', 'v_1', 'u_2', 'v_2'))
     """
     marker_outputs = [f"{e}_{c}_{k}" for k in marker_nodes for e in ("le", "te") for c in "xyz"]
-    flap_out = [f"{f.name}_{q}" for f in wing.flaps for q in ("deflection", "rate")]
+    flap_out = [f"{f.name}_{q}" for f in wing.flaps for q in ("deflection", "rate", "hinge_moment")]
     sys = wing.state_space(
         V, rho, zeta=zeta, inputs="flaps+gust", outputs=[*marker_outputs, *keep, *flap_out]
     )
