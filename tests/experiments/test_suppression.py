@@ -224,12 +224,12 @@ def test_exported_schedule_compiles_and_reproduces_each_controller(run):
         numpy_err = np.max(np.abs(_run_map(*mats, sign, ys) - ref)) / scale
         rounding_err = np.max(np.abs(ref_f - ref)) / scale
         ny, nu = ys.shape[1], ref.shape[1]
-        # double: 1e-12 of the reference, or closer to it than numpy's double run of the
-        # saved map (which itself deviates by up to 7e-12 on these maps). float: its inputs
-        # are single precision, so its reference is the exact map on the rounded
-        # measurements; its own arithmetic on these controllers reaches 2e-4
+        # double: 1e-12 of the reference (numpy's double run of the saved map itself
+        # deviates by up to 7e-12 on these maps). float: its inputs are single precision,
+        # so its reference is the exact map on the rounded measurements; its own
+        # arithmetic on these controllers reaches 3e-4
         for prefix, rtol, target in (
-            ("wingrom_controller", max(1e-12, numpy_err), ref),
+            ("wingrom_controller", 1e-12, ref),
             ("wingrom_controller_f", 1e-3, ref_f),
         ):
             so, ctype = build(folder, prefix)
