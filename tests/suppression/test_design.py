@@ -81,3 +81,53 @@ def test_config_errors(tmp_path):
     good.write_text("[suppression]\norder = 16\nflap_sections = [12, 13]\n")
     cfg = config.load(good).suppression
     assert cfg.order == 16 and cfg.flapped_wing().flaps[0].sections == (12, 13)
+
+
+def test_lead_is_the_filter_in_series_with_the_controller():
+    """``lead(k, g, z0, p0)`` equals ``g (z - z0) / (z - p0)`` after ``k`` (python-control)."""
+    from wingrom.errors import WingromError
+    from wingrom.suppression import lead
+
+    vf = TypicalSection().flutter().speed
+    plant = _section_plant(1.1 * vf)
+    dt = 0.05
+    k = lqg(plant, dt, effort_weight=1.0, noise_px=1e-3, recovery=0.1)
+    kf = lead(k, 1.7, -0.1, -0.55)
+    assert kf.n == k.n + 1 and not np.any(kf.D) and kf.meta["lead"] == (1.7, -0.1, -0.55)
+    F = control.tf([1.7, 1.7 * 0.1], [1.0, 0.55], dt)
+    ref = control.series(control.ss(k.A, k.B, k.C, k.D, dt), F)
+    w = np.logspace(-1, np.log10(np.pi / dt * 0.99), 50)
+    got = control.frequency_response(control.ss(kf.A, kf.B, kf.C, kf.D, dt), w).complex
+    np.testing.assert_allclose(got, control.frequency_response(ref, w).complex, rtol=1e-8)
+    # gain 1, zero = pole = 0: the same map
+    same = lead(k, 1.0, 0.0, 0.0)
+    y = np.random.default_rng(1).standard_normal((30, k.B.shape[1]))
+    xa, xb, ua, ub = np.zeros(k.n), np.zeros(same.n), [], []
+    for yk in y:
+        ua.append(k.C @ xa)
+        ub.append(same.C @ xb)
+        xa, xb = k.A @ xa + k.B @ yk, same.A @ xb + same.B @ yk
+    np.testing.assert_allclose(ub, ua, rtol=0, atol=1e-14)
+    for args, name in (
+        ((0.0, 0.0, 0.0), "gain"),
+        ((1.0, 1.0, 0.0), "zero"),
+        ((1.0, 0.0, -1.5), "pole"),
+    ):
+        with pytest.raises(WingromError, match=rf"^{name}:"):
+            lead(k, *args)
+
+
+def test_lead_settings_are_checked(tmp_path):
+    from wingrom.errors import ConfigError
+    from wingrom.study import config
+
+    f = tmp_path / "s.toml"
+    for text, key in (
+        ("schedule_lead_zero = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.2, 0.0, 0.0, 0.0]",
+         "schedule_lead_zero"),
+        ("schedule_lead_pole = [0.0]", "schedule_lead_pole"),
+        ("schedule_lead_gain = []", "schedule_lead_gain"),
+    ):  # fmt: skip
+        f.write_text(f"[suppression]\n{text}\n")
+        with pytest.raises(ConfigError, match=rf"\[suppression\] {key}:"):
+            config.load(f)
