@@ -140,6 +140,26 @@ def test_envelope_margins_hold_by_an_independent_computation(run):
         assert abs(gm - row["gain_db"]) < 0.1 and abs(pm - row["phase_deg"]) < 0.5
 
 
+def test_cs25_gusts_follow_the_rule_and_report_the_hinge_moment(run):
+    """Amplitudes by CS-25.341(a) (closed form, F_g = 1), scaled as stated; peaks and the
+    fraction of the gust held are consistent with the limits."""
+    _, _, s = run
+    c = s["cs25_gusts"]
+    cfg = s["config"]
+    assert {x["H_full"] for x in c["cases"]} == {9.144, 20.0, 40.0, 60.0, 80.0, 106.68}
+    for x in c["cases"]:
+        u_full = 56 * 0.3048 * (x["H_full"] / (350 * 0.3048)) ** (1 / 6)  # 56 ft/s EAS
+        assert abs(x["U_ds"] - u_full * x["V"] / cfg["gust_reference_speed"]) < 1e-9
+        assert abs(x["H"] - cfg["gust_scale"] * x["H_full"]) < 1e-12
+        assert abs(x["gust_angle_rate"] - np.pi * x["U_ds"] / (2 * x["H"])) < 1e-9
+        assert np.isfinite(x["max_hinge_moment"]) and x["max_hinge_moment"] > 0
+    lim = c["limits"]
+    held = min(lim["max_deflection"] / c["peak_deflection"], lim["max_rate"] / c["peak_rate"])
+    assert abs(c["fraction_held"] - held) < 1e-12
+    assert c["within_limits"] == (held >= 1)
+    assert c["peak_hinge_moment"] == max(x["max_hinge_moment"] for x in c["cases"])
+
+
 def test_bad_vision_keys_are_named(tmp_path):
     from wingrom.errors import ConfigError
 
