@@ -98,7 +98,7 @@ def _tune(g_full, k: Controller) -> tuple[float, float, float]:
     return unpack(min(runs, key=lambda r: r.fun).x)
 
 
-def main() -> None:
+def _main() -> None:
     """Print the margins of each design on the full plant at 1.2 x."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tune", action="store_true", help="re-tune the lead (minutes)")
@@ -134,4 +134,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    _main()
