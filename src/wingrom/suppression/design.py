@@ -476,9 +476,10 @@ def lqg(
 def lead(ctrl: Controller, gain: float, zero: float, pole: float) -> Controller:
     """The controller followed by ``F(z) = gain (z - zero) / (z - pole)`` on its command.
 
-    A first-order discrete lead (``|zero| > |pole|`` on the positive side) adds phase at
-    the loop's gain crossover where the LQG/LTR family cannot (its recovery is limited
-    by the one-frame delay of the predictor). Realised with one more state ``xf``::
+    A first-order discrete lead (``zero > pole``: the zero nearer ``z = 1``) adds phase at
+    the loop's gain crossover, which the LQG/LTR weights alone did not reach on the wing
+    above flutter, without changing the LQG's estimator. Realised with one more state
+    ``xf``::
 
         xc+ = A xc + B y,   xf+ = pole xf + C xc,   u = gain (C xc + (pole - zero) xf),
 
