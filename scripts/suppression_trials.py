@@ -21,11 +21,12 @@ import scipy.optimize as so
 import slycot
 
 from wingrom.aero.flutter import flutter
-from wingrom.experiments.suppression import _pixels, _Plants
+from wingrom.estimation.camera import default_camera
 from wingrom.lti.simulate import discretize
 from wingrom.study.config import SuppressionConfig
 from wingrom.suppression.analysis import margins, spectral_radius
 from wingrom.suppression.design import Controller, lead, lqg
+from wingrom.suppression.plant import camera_plant
 from wingrom.suppression.schedule import common_basis, project
 
 FACTOR = 1.2
@@ -105,9 +106,17 @@ def _main() -> None:
     ap.add_argument("--orders", type=int, nargs="*", default=[20, 30], help="H-infinity bases")
     args = ap.parse_args()
     cfg = SuppressionConfig()
-    plants = _Plants(cfg)
+    wing = cfg.flapped_wing()
+    camera = default_camera(wing, rate=cfg.frame_rate)
+
+    def plants(V: float):
+        return camera_plant(wing, V, camera, cfg.marker_nodes, zeta=cfg.zeta)
+
+    def _pixels(g):
+        return g.select(outputs=list(g.output_names[: g.meta["n_pixels"]]))
+
     dt = 1.0 / cfg.frame_rate
-    vf = flutter(plants.wing, speeds=np.linspace(20, 120, 21), zeta=cfg.zeta).speed
+    vf = flutter(wing, speeds=np.linspace(20, 120, 21), zeta=cfg.zeta).speed
     V = round(FACTOR * vf, 6)
     full = plants(V)
     i = list(cfg.schedule_factors).index(FACTOR)
