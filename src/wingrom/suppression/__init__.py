@@ -18,7 +18,7 @@ Examples
 """
 
 from .analysis import Margins
-from .design import Controller, lqg
+from .design import Controller, lead, lqg
 from .ekf import PerspectiveController, PerspectivePixels
 from .export import DiscreteMap
 from .schedule import InterpolatedSchedule
@@ -30,5 +30,6 @@ __all__ = [
     "Margins",
     "PerspectiveController",
     "PerspectivePixels",
+    "lead",
     "lqg",
 ]

@@ -12,12 +12,15 @@ uses the frames up to ``k - 1`` only: one frame of computational delay.
 The C code has fixed-size arrays, no allocation and no function of the C library at all (only
 multiplications and additions), so it compiles for a bare-metal target as well as a desktop.
 The coefficients are printed with 17 significant digits (double) or 9 (float), which round-trips
-every IEEE value exactly. The double variant uses the saved realisation as it is; the float
-variant the real Schur basis of ``A`` in increment form (``xc+ = xc + (T - I) xc + B' y``),
-since single-precision coefficients of a slow pole ``a`` near 1 would otherwise change the
-controller's low-frequency gain by ``eps / (1 - a)``. A measurement the camera lost must be
-replaced by the caller (for example by the prediction ``H xc``); the Python controller's
-re-solved gains for subsets of markers are not part of the exported map.
+every IEEE value exactly. Both variants run in the real Schur basis of the balanced ``A`` in
+increment form (``xc+ = xc + (T - I) xc + B' y``, ``u = C' xc``; the same input-output map as
+the saved realisation): coefficients of a slow pole ``a`` near 1 would otherwise change the
+low-frequency gain by ``eps / (1 - a)``, and an ill-conditioned saved realisation loses
+digits in its own arithmetic (on the wing's controllers, up to 7e-12 over 10,000 frames in
+double where this form, transformed in extended precision, stays within 3e-13). A
+measurement the camera lost must be replaced by the caller (for example by the prediction
+``H xc``); the Python controller's re-solved gains for subsets of markers are not part of
+the exported map.
 
 References
 ----------
@@ -243,25 +246,43 @@ def _c_array(name: str, M: np.ndarray, ctype: str, digits: int, suffix: str) -> 
     return f"static const {ctype} {name}[{r}][{c}] = {{\n" + ",\n".join(rows) + "\n};\n"
 
 
+def _realisation(m: DiscreteMap, dtype: type) -> tuple[np.ndarray, np.ndarray, np.ndarray, str]:
+    """``(T - I, B', C')``: the real Schur basis of the balanced ``A``, increment form.
+
+    ``x+ = x + (T - I) x + B' y``: a slow pole ``a`` near 1 is stored as ``a - 1`` to full
+    relative precision (stored as ``a``, its rounding alone moves the low-frequency gain
+    by ``eps / (1 - a)``). The diagonal balancing ``A_bal = S^-1 A S`` uses powers of two
+    (exact). The orthogonal factor ``Z`` of ``A_bal``'s real Schur form is then applied in
+    extended precision (``numpy.longdouble``; ``Z^-1`` by one Newton step from ``Z'``):
+    ``T = Z^-1 A_bal Z``, ``B' = Z^-1 S^-1 B``, ``C' = C S Z``, rounded once to ``dtype``,
+    so the exported map differs from the saved one by that final rounding only (LAPACK's
+    own ``T``, computed in double, perturbs the map by ``eps |A|``: up to 1.4e-11 over
+    10,000 frames on the wing's controllers, against < 3e-13 this way).
+    """
+    ld = np.longdouble
+    Ab, (s, _) = sla.matrix_balance(m.A, permute=False, separate=True)
+    _, Z = sla.schur(Ab, output="real")
+    n = Z.shape[0]
+    Zl = Z.astype(ld)
+    Zi = Zl.T @ (2 * np.eye(n, dtype=ld) - Zl @ Zl.T)
+    T = Zi @ Ab.astype(ld) @ Zl
+    B = Zi @ (m.B / s[:, None]).astype(ld)
+    C = (m.C * s[None, :]).astype(ld) @ Zl
+    A = T - np.eye(n, dtype=ld)
+    basis = "real Schur basis of the balanced A, x = Z' S^-1 x_saved"
+    return A.astype(dtype), B.astype(dtype), C.astype(dtype), basis
+
+
 def _c_sources(m: DiscreteMap, ctype: str, prefix: str) -> tuple[str, str]:
     float32 = ctype == "float"
     digits, suffix = (8, "f") if float32 else (16, "")  # %.{d}e gives d+1 significant digits
-    A, B, C, D = (m.A, m.B, m.C, m.D)
-    if float32:
-        # Single precision: the real Schur basis (orthogonal, so no conditioning is lost)
-        # in increment form x+ = x + (T - I) x + B y. A slow pole a near 1 is then stored
-        # as a - 1 to full relative precision; stored as a, its rounding alone moves the
-        # controller's low-frequency gain by eps / (1 - a).
-        T, Z = sla.schur(A, output="real")
-        A, B, C = T - np.eye(T.shape[0]), Z.T @ B, C @ Z
-        A, B, C, D = (x.astype(np.float32) for x in (A, B, C, D))
+    A, B, C, basis = _realisation(m, np.float32 if float32 else np.float64)
+    D = m.D.astype(np.float32) if float32 else m.D
     nx, ny, nu = m.shape
     guard = prefix.upper() + "_H"
     realization = (
-        "\n * Realisation: real Schur basis x = Z' x_saved, increment form x = x + (A x + B y)"
-        "\n * with A = T - I (the same input-output map, better conditioned in float)."
-        if float32
-        else ""
+        f"\n * Realisation: {basis}, increment form x = x + (A x + B y) with A = A_basis - I"
+        "\n * (the same input-output map as the saved controller)."
     )
     names_in = "\n".join(f" *   y[{i}] {s}" for i, s in enumerate(m.input_names))
     names_out = "\n".join(f" *   u[{i}] {s}" for i, s in enumerate(m.output_names))
@@ -269,7 +290,7 @@ def _c_sources(m: DiscreteMap, ctype: str, prefix: str) -> tuple[str, str]:
  *
  * Each frame: {prefix}_step(y, u) writes the command u of this frame from the
  * measurement y, then updates the state:
- *   u = ({m.feedback_sign:+d}) * (C x + D y);   x = A x + B y.
+ *   u = ({m.feedback_sign:+d}) * (C x + D y);   x = x + (A x + B y).
  * Call {prefix}_reset() once before the first frame (x = 0).
  * Sample period {m.dt!r} s. Every entry of y must be present (no NaN).{realization}
  *
@@ -330,7 +351,7 @@ void {prefix}_step(const {ctype} y[WINGROM_NY], {ctype} u[WINGROM_NU])
         for (j = 0; j < WINGROM_NY; ++j) {{
             acc += B[i][j] * y[j];
         }}
-        xn[i] = {"x[i] + " if float32 else ""}acc;
+        xn[i] = x[i] + acc;
     }}
     for (i = 0; i < WINGROM_NX; ++i) {{
         x[i] = xn[i];
