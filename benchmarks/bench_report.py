@@ -39,7 +39,11 @@ import csv, dataclasses, hashlib, io, json, sys, time
 from pathlib import Path
 from threadpoolctl import threadpool_limits
 import wingrom
-from wingrom.study import config as c, run_study
+from wingrom.study import config as c
+try:
+    from wingrom.experiments.comparison import run_study
+except ImportError:  # a tree from before the experiments layer
+    from wingrom.study import run_study
 from wingrom.report import write_report
 
 out, repeat = Path(sys.argv[1]), int(sys.argv[2])

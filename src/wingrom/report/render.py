@@ -17,6 +17,7 @@ from pathlib import Path
 from ..files import write_text
 from ..study.results import MODEL_LABEL, StudyResult
 from .estimation import summary_lines
+from .figures import FigurePool
 from .study_figures import (
     fig_acf,
     fig_band_errors,
@@ -117,21 +118,29 @@ def write_report(result: StudyResult) -> dict[str, Path]:
     out = result.out
     cfg = result.config
     figs: list[tuple[str, Path]] = []
+    pool = FigurePool()
     for m in result.models:
         d = m.damping
-        figs.append((f"R² per order, {MODEL_LABEL[d]} (paper Figs 3, 5)", fig_r2(result, d, out)))
-        figs.append((f"Exact band errors, {MODEL_LABEL[d]}", fig_band_errors(result, d, out)))
         figs.append(
-            (f"Time response and scatter, {MODEL_LABEL[d]} (Fig. 4)", fig_time(result, d, out))
+            (f"R² per order, {MODEL_LABEL[d]} (paper Figs 3, 5)", fig_r2(result, d, out, pool=pool))
+        )
+        figs.append(
+            (f"Exact band errors, {MODEL_LABEL[d]}", fig_band_errors(result, d, out, pool=pool))
+        )
+        figs.append(
+            (
+                f"Time response and scatter, {MODEL_LABEL[d]} (Fig. 4)",
+                fig_time(result, d, out, pool=pool),
+            )
         )
         for rate in (cfg.rate_hz, *cfg.extra_rates_hz[:1]):
             figs.append(
                 (
                     f"Error autocorrelation, {MODEL_LABEL[d]}, {rate:g} Hz (Figs 9, 10, 14)",
-                    fig_acf(result, d, out, rate),
+                    fig_acf(result, d, out, rate, pool=pool),
                 )
             )
-        figs.append((f"PSD, {MODEL_LABEL[d]} (Figs 11-13, 15)", fig_psd(result, d, out)))
+        figs.append((f"PSD, {MODEL_LABEL[d]} (Figs 11-13, 15)", fig_psd(result, d, out, pool=pool)))
     figs.append(("Hankel singular values (Fig. 6)", fig_hsv(result, out)))
     figs.append(("Pole maps (Fig. 8)", fig_poles(result, out)))
     figs.append(("Sparsity of A (Fig. 7)", fig_sparsity(result, out)))

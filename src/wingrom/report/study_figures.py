@@ -11,11 +11,20 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib.ticker import LogLocator
+from matplotlib.ticker import MaxNLocator
 
 from .. import metrics
 from ..study.results import MODEL_LABEL, StudyResult, rate_key
-from .figures import FIGURE_SIZE, _subplots, fixed_margins, method_color, save_figure
+from .figures import (
+    FIGURE_SIZE,
+    FigurePool,
+    _subplots,
+    fixed_margins,
+    log_ticks,
+    method_color,
+    save_figure,
+    symlog_labels,
+)
 from .paper import PAPER_METHODS
 
 
@@ -32,7 +41,7 @@ def _combos(rows: Iterable[dict[str, Any]]) -> list[tuple[str, str]]:
     return seen
 
 
-def fig_r2(result: StudyResult, model: str, out: Path) -> Path:
+def fig_r2(result: StudyResult, model: str, out: Path, *, pool: FigurePool | None = None) -> Path:
     """R^2 per order for every method and elimination (paper Figs 3 and 5).
 
     Parameters
@@ -43,6 +52,9 @@ def fig_r2(result: StudyResult, model: str, out: Path) -> Path:
         The study model.
     out : pathlib.Path
         Output folder (must exist).
+    pool : FigurePool, optional
+        Where a figure of the same layout drawn before is taken from (a new figure
+        if omitted).
 
     Returns
     -------
@@ -67,7 +79,9 @@ def fig_r2(result: StudyResult, model: str, out: Path) -> Path:
     """
     rows = _rows(result, model)
     combos = _combos(rows)
-    fig, axes = _subplots(len(combos), 1, figsize=(9.0, 1.3 * len(combos) + 1.0), sharex=True)
+    fig, axes = (pool or FigurePool()).subplots(
+        "r2", len(combos), 1, figsize=(9.0, 1.3 * len(combos) + 1.0), sharex=True
+    )
     axes = np.atleast_1d(axes)
     # 1 - R² on a log axis: the paper's thresholds 0.995 and 0.9995 are 5e-3 and 5e-4
     vals = np.array([1.0 - r["r2"] for r in rows if np.isfinite(r["r2"])], dtype=float)
@@ -91,9 +105,12 @@ def fig_r2(result: StudyResult, model: str, out: Path) -> Path:
         ax.axhline(5e-3, color="k", lw=0.7, ls=":", label="R² = 0.995")
         ax.axhline(5e-4, color="k", lw=0.7, ls="--", label="R² = 0.9995")
         ax.set_ylim(lo, 1.5)
+        log_ticks(ax, labels=4)
         ax.set_ylabel("1 − R²", fontsize=8)
         ax.set_title(f"{meth} / {elim}", fontsize=8, loc="left", pad=2, y=1.0)
         ax.grid(True, which="major", axis="y", alpha=0.3)
+    # orders are whole numbers; the shared axis labels only the bottom panel
+    axes[-1].xaxis.set_major_locator(MaxNLocator(nbins=6, integer=True))
     axes[0].legend(loc="upper right", fontsize=7, frameon=False, ncol=4)
     axes[-1].set_xlabel("reduced order")
     fig.suptitle(
@@ -105,7 +122,9 @@ def fig_r2(result: StudyResult, model: str, out: Path) -> Path:
     return save_figure(fig, out, f"r2_{model}", vector=False)
 
 
-def fig_band_errors(result: StudyResult, model: str, out: Path) -> Path:
+def fig_band_errors(
+    result: StudyResult, model: str, out: Path, *, pool: FigurePool | None = None
+) -> Path:
     """Exact relative in-band and out-of-band H-infinity errors per order.
 
     Parameters
@@ -116,6 +135,9 @@ def fig_band_errors(result: StudyResult, model: str, out: Path) -> Path:
         The study model.
     out : pathlib.Path
         Output folder (must exist).
+    pool : FigurePool, optional
+        Where a figure of the same layout drawn before is taken from (a new figure
+        if omitted).
 
     Returns
     -------
@@ -135,7 +157,9 @@ def fig_band_errors(result: StudyResult, model: str, out: Path) -> Path:
     >>> tmp.cleanup()
     """
     rows = _rows(result, model)
-    fig, axes = _subplots(1, 2, figsize=FIGURE_SIZE, sharey=True)
+    fig, axes = (pool or FigurePool()).subplots(
+        "band_errors", 1, 2, figsize=FIGURE_SIZE, sharey=True
+    )
     for meth, elim in _combos(rows):
         sel = [r for r in rows if r["method"] == meth and r["elimination"] == elim]
         o = np.array([r["order"] for r in sel])
@@ -155,7 +179,9 @@ def fig_band_errors(result: StudyResult, model: str, out: Path) -> Path:
     axes[0].set_ylabel("‖G − Gr‖∞ / ‖G‖∞ (same range)")
     for ax in axes:
         ax.set_xlabel("reduced order")
-        ax.grid(True, which="both", alpha=0.3)
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=6, integer=True))
+        log_ticks(ax, minor_grid=0.3)
+        ax.grid(True, which="major", alpha=0.3)
     axes[1].legend(fontsize=6, ncol=2)
     fig.suptitle(MODEL_LABEL[model], fontsize=10)
     fixed_margins(fig, top=0.6, wspace=0.2)
@@ -208,7 +234,10 @@ def fig_hsv(result: StudyResult, out: Path) -> Path:
             )
         ax.set_title(MODEL_LABEL[m.damping], fontsize=9, y=1.0)
         ax.set_xlabel("index")
-        ax.grid(True, which="both", alpha=0.3)
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=6, integer=True))
+    for ax in axes:
+        log_ticks(ax, minor_grid=0.3)
+        ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylabel("σ_k / σ_1")
     axes[0].legend(fontsize=7)
     fixed_margins(fig, top=0.35, wspace=0.2)
@@ -230,7 +259,7 @@ def _main_method(result: StudyResult) -> str:
     return next((m for m in PAPER_METHODS if m in meths), meths[0])
 
 
-def fig_time(result: StudyResult, model: str, out: Path) -> Path:
+def fig_time(result: StudyResult, model: str, out: Path, *, pool: FigurePool | None = None) -> Path:
     """Tip heave of the full and reduced models, and true-vs-reduced scatter (Fig. 4).
 
     Parameters
@@ -241,6 +270,9 @@ def fig_time(result: StudyResult, model: str, out: Path) -> Path:
         The study model.
     out : pathlib.Path
         Output folder (must exist).
+    pool : FigurePool, optional
+        Where a figure of the same layout drawn before is taken from (a new figure
+        if omitted).
 
     Returns
     -------
@@ -270,7 +302,9 @@ def fig_time(result: StudyResult, model: str, out: Path) -> Path:
     yt = m.series[f"full/{rate_key(rate)}"][:, 0]
     t = np.arange(yt.size) / rate
     reds = _pick(result, model, meth, elim, rate)
-    fig, (a1, a2) = _subplots(1, 2, figsize=FIGURE_SIZE, gridspec_kw={"width_ratios": [2, 1]})
+    fig, (a1, a2) = (pool or FigurePool()).subplots(
+        "time", 1, 2, figsize=FIGURE_SIZE, gridspec_kw={"width_ratios": [2, 1]}
+    )
     win = t <= min(10.0, t[-1])
     a1.plot(t[win], yt[win] * 1e3, "k", lw=1.2, label=f"full ({m.n} states)")
     # the lowest order strays furthest: drawn first, so the better orders stay visible on top
@@ -279,6 +313,8 @@ def fig_time(result: StudyResult, model: str, out: Path) -> Path:
         a2.plot(yt * 1e3, y[:, 0] * 1e3, ".", ms=1.5, alpha=0.5, label=f"r={r}")
     lim = np.max(np.abs(yt)) * 1e3
     a2.plot([-lim, lim], [-lim, lim], "k", lw=0.6)
+    for ax in (a1, a2):
+        ax.locator_params(nbins=5)
     a1.set_xlabel("t (s)")
     a1.set_ylabel("tip heave (mm)")
     a2.set_xlabel("full (mm)")
@@ -290,7 +326,14 @@ def fig_time(result: StudyResult, model: str, out: Path) -> Path:
     return save_figure(fig, out, f"time_{model}", vector=False)
 
 
-def fig_acf(result: StudyResult, model: str, out: Path, rate: float | None = None) -> Path:
+def fig_acf(
+    result: StudyResult,
+    model: str,
+    out: Path,
+    rate: float | None = None,
+    *,
+    pool: FigurePool | None = None,
+) -> Path:
     """Normalised error autocorrelation with the 95 % bound (Figs 9, 10, 14).
 
     Parameters
@@ -303,6 +346,9 @@ def fig_acf(result: StudyResult, model: str, out: Path, rate: float | None = Non
         Output folder (must exist).
     rate : float, optional
         Sample rate of the record (default the paper's ``rate_hz``).
+    pool : FigurePool, optional
+        Where a figure of the same layout drawn before is taken from (a new figure
+        if omitted).
 
     Returns
     -------
@@ -331,7 +377,8 @@ def fig_acf(result: StudyResult, model: str, out: Path, rate: float | None = Non
     meth = _main_method(result)
     orders = sorted(result.config.paper_orders, reverse=True)[:2]
     elims = list(result.config.eliminations)
-    fig, axes = _subplots(
+    fig, axes = (pool or FigurePool()).subplots(
+        "acf",
         len(orders),
         len(elims),
         figsize=(9.0, 2.2 * len(orders) + 0.6),
@@ -354,10 +401,9 @@ def fig_acf(result: StudyResult, model: str, out: Path, rate: float | None = Non
             ax.axhline(ac.bound, color="k", ls="--", lw=0.7)
             ax.axhline(-ac.bound, color="k", ls="--", lw=0.7)
             ax.axvspan(1, lags, color="0.9", zorder=0)
-            # minor lag ticks at 2 and 5 of each decade: a tick costs more to make than
-            # the autocorrelation line of thousands of lags does to draw
-            ax.xaxis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
             ax.set_ylim(-1.0, 1.0)
+            ax.yaxis.set_major_locator(MaxNLocator(nbins=4))
+            log_ticks(ax, "x", subs=(2.0, 5.0))
             ax.set_title(
                 f"{meth}/{elim}, r={r}: all lags {100 * ac.within:.1f} % within; "
                 f"first {lags} {100 * lb.within:.0f} %, Ljung-Box p = {lb.p:.2g}",
@@ -378,7 +424,7 @@ def fig_acf(result: StudyResult, model: str, out: Path, rate: float | None = Non
     return save_figure(fig, out, f"acf_{model}_{rate_key(rate)}", vector=False)
 
 
-def fig_psd(result: StudyResult, model: str, out: Path) -> Path:
+def fig_psd(result: StudyResult, model: str, out: Path, *, pool: FigurePool | None = None) -> Path:
     """PSD of the full and reduced tip heave, at the paper's rate and a faster one.
 
     Parameters
@@ -389,6 +435,9 @@ def fig_psd(result: StudyResult, model: str, out: Path) -> Path:
         The study model.
     out : pathlib.Path
         Output folder (must exist).
+    pool : FigurePool, optional
+        Where a figure of the same layout drawn before is taken from (a new figure
+        if omitted).
 
     Returns
     -------
@@ -415,7 +464,9 @@ def fig_psd(result: StudyResult, model: str, out: Path) -> Path:
     rates = [result.config.rate_hz, *result.config.extra_rates_hz][:2]
     meth = _main_method(result)
     elim = "spa" if "spa" in result.config.eliminations else result.config.eliminations[0]
-    fig, axes = _subplots(1, len(rates), figsize=FIGURE_SIZE, squeeze=False)
+    fig, axes = (pool or FigurePool()).subplots(
+        "psd", 1, len(rates), figsize=FIGURE_SIZE, squeeze=False
+    )
     for ax, rate in zip(axes[0], rates, strict=True):
         yt = m.series[f"full/{rate_key(rate)}"]
         f, P = metrics.psd(yt[:, 0], rate)
@@ -426,7 +477,9 @@ def fig_psd(result: StudyResult, model: str, out: Path) -> Path:
         ax.axvline(min(result.config.band_hz[1], rate / 2), color="0.5", ls=":", lw=0.8)
         ax.set_title(f"{rate:g} Hz sampling (Nyquist {rate / 2:g} Hz)", fontsize=9, y=1.0)
         ax.set_xlabel("f (Hz)")
-        ax.grid(True, which="both", alpha=0.3)
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=5))
+        log_ticks(ax, minor_grid=0.3)
+        ax.grid(True, which="major", alpha=0.3)
     axes[0, 0].set_ylabel("PSD (m²/Hz)")
     axes[0, 0].legend(fontsize=7)
     fig.suptitle(f"PSD of tip heave, {MODEL_LABEL[model]}", fontsize=10)
@@ -473,6 +526,8 @@ def fig_poles(result: StudyResult, out: Path) -> Path:
         )
     ax.set_xscale("symlog", linthresh=1.0)
     ax.set_yscale("symlog", linthresh=1.0)
+    symlog_labels(ax, "x")
+    symlog_labels(ax, "y")
     ax.set_xlabel("Re λ (1/s)")
     ax.set_ylabel("|Im λ| / 2π (Hz)")
     ax.grid(True, which="both", alpha=0.3)
