@@ -33,8 +33,9 @@ from pathlib import Path
 import psutil
 from threadpoolctl import threadpool_limits
 
+from wingrom.experiments.comparison import run_study
 from wingrom.report import write_report
-from wingrom.study import StudyConfig, read_csv, run_study
+from wingrom.study import StudyConfig, read_csv
 from wingrom.study.executor import open_executor
 
 OUT = Path(__file__).resolve().parent / "results" / "study.json"

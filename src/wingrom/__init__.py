@@ -47,6 +47,7 @@ from .errors import (
     UnstableSystemError,
     WingromError,
 )
+from .experiments.comparison import run_study
 from .lti import (
     SchurForm,
     SparseStateSpace,
@@ -63,7 +64,7 @@ from .lti import (
     simulate,
 )
 from .reduction import Balancer, irka, modal_reduce, pod_reduce, reduce
-from .study import StudyConfig, run_study
+from .study import StudyConfig
 
 __all__ = [
     "Balancer",

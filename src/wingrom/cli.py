@@ -162,8 +162,9 @@ def _study_config(args: argparse.Namespace) -> tuple[cfgmod.StudyConfig, str]:
 
 
 def _cmd_study(args: argparse.Namespace) -> int:
+    from .experiments.comparison import run_study
     from .report import write_report
-    from .study import ledger, run_study
+    from .study import ledger
 
     if args.print_config:
         print(cfgmod.to_toml(cfgmod.StudyConfig()), end="")
@@ -987,7 +988,7 @@ def parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status.
 
-    ``wingrom study`` runs :func:`wingrom.study.run_study` and then
+    ``wingrom study`` runs :func:`wingrom.experiments.comparison.run_study` and then
     :func:`wingrom.report.write_report`; ``wingrom estimate`` runs
     :func:`wingrom.experiments.estimation.run_estimation` and then
     :func:`wingrom.report.write_estimation_report`.

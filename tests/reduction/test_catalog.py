@@ -206,9 +206,10 @@ def test_a_ninth_method_is_one_entry_and_works_in_reduce():
 
 
 def test_a_ninth_method_runs_in_the_study_and_the_report(tmp_path):
+    from wingrom.experiments.comparison import run_study
     from wingrom.report import write_report
     from wingrom.report.figures import PALETTE, method_color
-    from wingrom.study import StudyConfig, run_study
+    from wingrom.study import StudyConfig
 
     with catalog.registered(TOY):
         cfg = StudyConfig(

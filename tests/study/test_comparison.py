@@ -17,6 +17,7 @@ from scipy.stats import pearsonr
 
 import wingrom as wr
 from wingrom import cli, report, study
+from wingrom.experiments import comparison
 from wingrom.study import config
 from wingrom.study.models import excitation
 
@@ -35,7 +36,7 @@ SMALL = config.StudyConfig(
 @pytest.fixture(scope="module")
 def small_study(tmp_path_factory):
     out = tmp_path_factory.mktemp("study")
-    res = study.run_study(SMALL, out, progress=False)
+    res = comparison.run_study(SMALL, out, progress=False)
     report.write_report(res)
     return res, out
 

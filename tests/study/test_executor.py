@@ -61,7 +61,9 @@ def tiny(tmp_path_factory):
     toml = d / "tiny.toml"
     toml.write_text(TINY_TOML)
     cfg = config.load(toml)
-    res = study.run_study(dataclasses.replace(cfg, scheduler="none"), d / "ref", progress=False)
+    res = comparison.run_study(
+        dataclasses.replace(cfg, scheduler="none"), d / "ref", progress=False
+    )
     assert not (d / "ref" / ledger.MARKER).exists()
     return toml, cfg, study.read_csv(d / "ref" / "study.csv"), res
 
@@ -168,7 +170,7 @@ def test_local_cluster_matches_serial_and_survives_a_killed_worker(tiny, tmp_pat
     toml, cfg, ref, _res = tiny
     out = tmp_path / "o"
     code = (
-        "from wingrom.study import load, run_study; "
+        "from wingrom.experiments.comparison import run_study; from wingrom.study import load; "
         f"run_study(load({str(toml)!r}), {str(out)!r}, progress=False)"
     )
     p = subprocess.Popen(
@@ -222,7 +224,7 @@ def test_existing_scheduler_with_two_workers_matches_serial(tiny, tmp_path):
 
         with Client(addr, timeout="60s") as c:
             c.wait_for_workers(2, timeout=120)
-        res = study.run_study(
+        res = comparison.run_study(
             dataclasses.replace(cfg, scheduler=addr), tmp_path / "o", progress=False
         )
         assert res.tasks_run == len(plan.plan(cfg, cfg.orders)) + 2  # + full series

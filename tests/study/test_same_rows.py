@@ -9,6 +9,7 @@ import numpy as np
 from threadpoolctl import threadpool_info
 
 from wingrom import study
+from wingrom.experiments import comparison
 from wingrom.study import config, executor
 
 # a 56-state wing, every kind of method, IRKA included: a few seconds of work
@@ -44,7 +45,7 @@ def test_serial_and_local_cluster_rows_are_identical(tmp_path):
     rows = {}
     for scheduler in ("none", "local"):
         out = tmp_path / scheduler
-        study.run_study(dataclasses.replace(cfg, scheduler=scheduler), out, progress=False)
+        comparison.run_study(dataclasses.replace(cfg, scheduler=scheduler), out, progress=False)
         rows[scheduler] = _keyed(study.read_csv(out / "study.csv"))
     serial, cluster = rows["none"], rows["local"]
     assert serial.keys() == cluster.keys() and len(serial) > 20

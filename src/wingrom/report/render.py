@@ -85,7 +85,7 @@ def write_report(result: StudyResult) -> dict[str, Path]:
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
 
     Returns
     -------
@@ -104,7 +104,8 @@ def write_report(result: StudyResult) -> dict[str, Path]:
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()

@@ -47,7 +47,7 @@ def fig_r2(result: StudyResult, model: str, out: Path, *, pool: FigurePool | Non
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
     model : {"modal", "asjes"}
         The study model.
     out : pathlib.Path
@@ -68,7 +68,8 @@ def fig_r2(result: StudyResult, model: str, out: Path, *, pool: FigurePool | Non
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()
@@ -130,7 +131,7 @@ def fig_band_errors(
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
     model : {"modal", "asjes"}
         The study model.
     out : pathlib.Path
@@ -147,7 +148,8 @@ def fig_band_errors(
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()
@@ -194,7 +196,7 @@ def fig_hsv(result: StudyResult, out: Path) -> Path:
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
     out : pathlib.Path
         Output folder (must exist).
 
@@ -210,7 +212,8 @@ def fig_hsv(result: StudyResult, out: Path) -> Path:
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()
@@ -265,7 +268,7 @@ def fig_time(result: StudyResult, model: str, out: Path, *, pool: FigurePool | N
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
     model : {"modal", "asjes"}
         The study model.
     out : pathlib.Path
@@ -286,7 +289,8 @@ def fig_time(result: StudyResult, model: str, out: Path, *, pool: FigurePool | N
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()
@@ -339,7 +343,7 @@ def fig_acf(
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
     model : {"modal", "asjes"}
         The study model.
     out : pathlib.Path
@@ -362,7 +366,8 @@ def fig_acf(
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()
@@ -430,7 +435,7 @@ def fig_psd(result: StudyResult, model: str, out: Path, *, pool: FigurePool | No
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
     model : {"modal", "asjes"}
         The study model.
     out : pathlib.Path
@@ -451,7 +456,8 @@ def fig_psd(result: StudyResult, model: str, out: Path, *, pool: FigurePool | No
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()
@@ -493,7 +499,7 @@ def fig_poles(result: StudyResult, out: Path) -> Path:
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
     out : pathlib.Path
         Output folder (must exist).
 
@@ -509,7 +515,8 @@ def fig_poles(result: StudyResult, out: Path) -> Path:
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()
@@ -542,7 +549,7 @@ def fig_sparsity(result: StudyResult, out: Path) -> Path:
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
     out : pathlib.Path
         Output folder (must exist).
 
@@ -558,7 +565,8 @@ def fig_sparsity(result: StudyResult, out: Path) -> Path:
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()

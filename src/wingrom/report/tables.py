@@ -69,7 +69,7 @@ def summary_table(result: StudyResult) -> list[list[str]]:
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
 
     Returns
     -------
@@ -79,7 +79,8 @@ def summary_table(result: StudyResult) -> list[list[str]]:
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()
@@ -129,7 +130,7 @@ def paper_table(result: StudyResult) -> list[list[str]]:
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
 
     Returns
     -------
@@ -143,7 +144,8 @@ def paper_table(result: StudyResult) -> list[list[str]]:
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()
@@ -308,7 +310,7 @@ def notes(result: StudyResult) -> list[str]:
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
 
     Returns
     -------
@@ -318,7 +320,8 @@ def notes(result: StudyResult) -> list[str]:
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
+    >>> from wingrom.experiments.comparison import run_study
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
     ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
     >>> tmp = tempfile.TemporaryDirectory()

@@ -261,7 +261,8 @@ class StudyResult:
 
     Examples
     --------
-    >>> from wingrom.study import StudyConfig, run_model
+    >>> from wingrom.experiments.comparison import run_model
+    >>> from wingrom.study import StudyConfig
     >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("bt",), orders=(2,),
     ...                   duration=1.0, extra_rates_hz=(), jobs=1)
     >>> res = StudyResult(cfg, [run_model(cfg, "modal")], Path("out"), 0.0)
