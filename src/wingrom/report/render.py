@@ -103,18 +103,10 @@ def write_report(result: StudyResult) -> dict[str, Path]:
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> files = write_report(result)
     >>> files["md"].name, files["html"].read_text().startswith("<!DOCTYPE html>")
     ('report.md', True)
-
-    >>> tmp.cleanup()
     """
     out = result.out
     cfg = result.config

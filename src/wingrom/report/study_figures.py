@@ -67,16 +67,9 @@ def fig_r2(result: StudyResult, model: str, out: Path, *, pool: FigurePool | Non
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> fig_r2(result, "modal", result.out).name
     'r2_modal.png'
-    >>> tmp.cleanup()
     """
     rows = _rows(result, model)
     combos = _combos(rows)
@@ -147,16 +140,9 @@ def fig_band_errors(
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> fig_band_errors(result, "modal", result.out).name
     'band_errors_modal.png'
-    >>> tmp.cleanup()
     """
     rows = _rows(result, model)
     fig, axes = (pool or FigurePool()).subplots(
@@ -211,16 +197,9 @@ def fig_hsv(result: StudyResult, out: Path) -> Path:
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> fig_hsv(result, result.out).name
     'hsv.png'
-    >>> tmp.cleanup()
     """
     fig, axes = _subplots(1, len(result.models), figsize=FIGURE_SIZE, sharey=True)
     axes = np.atleast_1d(axes)
@@ -288,16 +267,9 @@ def fig_time(result: StudyResult, model: str, out: Path, *, pool: FigurePool | N
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> fig_time(result, "modal", result.out).name
     'time_modal.png'
-    >>> tmp.cleanup()
     """
     m = next(x for x in result.models if x.damping == model)
     meth = _main_method(result)
@@ -365,16 +337,9 @@ def fig_acf(
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> fig_acf(result, "modal", result.out).name
     'acf_modal_100hz.png'
-    >>> tmp.cleanup()
     """
     m = next(x for x in result.models if x.damping == model)
     rate = result.config.rate_hz if rate is None else rate
@@ -455,16 +420,9 @@ def fig_psd(result: StudyResult, model: str, out: Path, *, pool: FigurePool | No
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> fig_psd(result, "modal", result.out).name
     'psd_modal.png'
-    >>> tmp.cleanup()
     """
     m = next(x for x in result.models if x.damping == model)
     rates = [result.config.rate_hz, *result.config.extra_rates_hz][:2]
@@ -514,16 +472,9 @@ def fig_poles(result: StudyResult, out: Path) -> Path:
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> fig_poles(result, result.out).name
     'poles.png'
-    >>> tmp.cleanup()
     """
     fig, ax = _subplots(figsize=FIGURE_SIZE)
     for m, mk in zip(result.models, ("o", "x"), strict=False):
@@ -564,16 +515,9 @@ def fig_sparsity(result: StudyResult, out: Path) -> Path:
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> fig_sparsity(result, result.out).name
     'sparsity.png'
-    >>> tmp.cleanup()
     """
     m = result.models[0]
     fig, ax = _subplots(figsize=(5.0, 5.0))

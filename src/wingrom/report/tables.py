@@ -78,17 +78,9 @@ def summary_table(result: StudyResult) -> list[list[str]]:
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> summary_table(result)[0][:4]
     ['model', 'method', 'elim', 'stable orders']
-
-    >>> tmp.cleanup()
     """
     cfg = result.config
     extra = [rate_key(r) for r in cfg.extra_rates_hz]
@@ -143,18 +135,10 @@ def paper_table(result: StudyResult) -> list[list[str]]:
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> table = paper_table(result)
     >>> table[0]
     ['model', 'claim', 'paper', 'mflmr @100 Hz', 'reproduced (mflmr @100 Hz)']
-
-    >>> tmp.cleanup()
     """
     cfg = result.config
     rates = [cfg.rate_hz, *cfg.extra_rates_hz]
@@ -319,17 +303,9 @@ def notes(result: StudyResult) -> list[str]:
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.experiments.comparison import run_study
-    >>> from wingrom.study import StudyConfig
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> notes(result)[0][:40]
     "The wing is wingrom's own 28-state strip"
-
-    >>> tmp.cleanup()
     """
     cfg = result.config
     n = result.models[0].n
