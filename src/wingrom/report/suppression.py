@@ -31,8 +31,12 @@ def root_locus_figure(res: SuppressionResult, fmax_hz: float = 40.0) -> Figure:
 
     Examples
     --------
-    >>> callable(root_locus_figure)
-    True
+    A full ``wingrom suppress`` run takes minutes, so the lines are not run here:
+
+    >>> from wingrom.experiments import suppression
+    >>> from wingrom.study import StudyConfig
+    >>> res = suppression.run(StudyConfig(), "suppress_out")  # doctest: +SKIP
+    >>> root_locus_figure(res, fmax_hz=30.0).savefig("suppress_out/locus.png")  # doctest: +SKIP
     """
     sw = res.sweep
     fig, ax = _subplots(1, 2, sharey=True, figsize=(10.0, 4.5))
@@ -66,8 +70,12 @@ def response_figure(res: SuppressionResult) -> Figure:
 
     Examples
     --------
-    >>> callable(response_figure)
-    True
+    A full ``wingrom suppress`` run takes minutes, so the lines are not run here:
+
+    >>> from wingrom.experiments import suppression
+    >>> from wingrom.study import StudyConfig
+    >>> res = suppression.run(StudyConfig(), "suppress_out")  # doctest: +SKIP
+    >>> response_figure(res).savefig("suppress_out/responses.png")  # doctest: +SKIP
     """
     r = res.responses
     lim = res.summary["limits"]
@@ -109,8 +117,12 @@ def margins_figure(res: SuppressionResult) -> Figure:
 
     Examples
     --------
-    >>> callable(margins_figure)
-    True
+    A full ``wingrom suppress`` run takes minutes, so the lines are not run here:
+
+    >>> from wingrom.experiments import suppression
+    >>> from wingrom.study import StudyConfig
+    >>> res = suppression.run(StudyConfig(), "suppress_out")  # doctest: +SKIP
+    >>> margins_figure(res).savefig("suppress_out/margins.png")  # doctest: +SKIP
     """
     m = res.margins
     fig, ax = _subplots(1, 2, figsize=(10.0, 4.5))
@@ -144,8 +156,12 @@ def vision_figure(res: SuppressionResult) -> Figure:
 
     Examples
     --------
-    >>> callable(vision_figure)
-    True
+    A full ``wingrom suppress`` run takes minutes, so the lines are not run here:
+
+    >>> from wingrom.experiments import suppression
+    >>> from wingrom.study import StudyConfig
+    >>> res = suppression.run(StudyConfig(), "suppress_out")  # doctest: +SKIP
+    >>> vision_figure(res).savefig("suppress_out/vision.png")  # doctest: +SKIP
     """
     r, v = res.responses, res.summary["vision"]
     below = next(k for k in v["cases"] if not k.startswith("1.1"))
@@ -220,8 +236,13 @@ def write_suppression_report(res: SuppressionResult, out: str | Path) -> Path:
 
     Examples
     --------
-    >>> callable(write_suppression_report)
-    True
+    A full ``wingrom suppress`` run takes minutes, so the lines are not run here:
+
+    >>> from wingrom.experiments import suppression
+    >>> from wingrom.study import StudyConfig
+    >>> res = suppression.run(StudyConfig(), "suppress_out")  # doctest: +SKIP
+    >>> write_suppression_report(res, "suppress_out").name  # doctest: +SKIP
+    'suppression.html'
     """
     out = Path(out)
     figs = {

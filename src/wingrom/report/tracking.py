@@ -129,8 +129,20 @@ def tracking_figures(res: TrackingResult, out: Path) -> list[tuple[str, Path]]:
 
     Examples
     --------
-    >>> callable(tracking_figures)
-    True
+    Figures from a result's series (a made-up second of a sine tip heave here):
+
+    >>> import pathlib, tempfile
+    >>> import numpy as np
+    >>> from wingrom.experiments.tracking import TrackingResult
+    >>> t = np.arange(100) / 100.0
+    >>> tip = 1e-3 * np.sin(2 * np.pi * t)
+    >>> res = TrackingResult(
+    ...     numbers={"trackers": {"centroid": {}}},
+    ...     series={"errors": {"centroid": np.full(50, 0.05)}, "t": t, "tip": tip,
+    ...             "tip_tracked": tip + 1e-5, "tip_ideal": tip,
+    ...             "status": np.zeros((100, 3), np.int8)})
+    >>> [p.name for _, p in tracking_figures(res, pathlib.Path(tempfile.mkdtemp()))]
+    ['track_errors.png', 'track_tip.png', 'track_status.png']
     """
     S = res.series
     figs = []
@@ -220,8 +232,14 @@ def write_tracking_report(res: TrackingResult, out: str | Path) -> Path:
 
     Examples
     --------
-    >>> callable(write_tracking_report)
-    True
+    A tracking run renders and tracks a video (seconds to minutes), so the lines are
+    not run here:
+
+    >>> from wingrom.experiments.tracking import run_tracking
+    >>> from wingrom.study import StudyConfig
+    >>> res = run_tracking(StudyConfig(), "track_out", progress=False)  # doctest: +SKIP
+    >>> write_tracking_report(res, "track_out").name  # doctest: +SKIP
+    'tracking.html'
     """
     out = Path(out)
     figs = tracking_figures(res, out)
