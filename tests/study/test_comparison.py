@@ -228,34 +228,31 @@ def test_cli_print_config_parses(capsys):
     assert config.from_dict(tomllib.loads(capsys.readouterr().out)) == config.StudyConfig()
 
 
-def test_cli_bad_config_exits_2_with_one_line(tmp_path):
+def test_cli_bad_config_exits_2_with_one_line(tmp_path, capsys):
     bad = tmp_path / "bad.toml"
-    for text, key in [
+    cases = [
         ("[wing]\nspeed = 3\n", "speed"),
         ('[wing]\nrho = "thin"\n', "rho"),
         ("[excitation]\nextra_rates_hz = [250.0]\n", "extra_rates_hz"),
         ("[reduction]\norders = [5, 182]\n", "orders"),
-    ]:
+    ]
+    argv = ["study", "--config", str(bad), "--out", str(tmp_path / "o")]
+    # the process itself (exit status, nothing but the line on stderr) for one case ...
+    bad.write_text(cases[0][0])
+    p = subprocess.run(
+        [_sys.executable, "-m", "wingrom.cli", *argv], capture_output=True, text=True, timeout=120
+    )
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "speed" in lines[0] and str(bad) in lines[0], p.stderr
+    # ... and the same entry point in this process for every case
+    for text, key in cases:
         bad.write_text(text)
-        p = subprocess.run(
-            [
-                _sys.executable,
-                "-m",
-                "wingrom.cli",
-                "study",
-                "--config",
-                str(bad),
-                "--out",
-                str(tmp_path / "o"),
-            ],
-            capture_output=True,
-            text=True,
-            timeout=120,
-        )
-        assert p.returncode == 2, p.stderr
-        lines = p.stderr.strip().splitlines()
-        assert len(lines) == 1 and key in lines[0] and str(bad) in lines[0], p.stderr
-        assert "Traceback" not in p.stderr
+        assert cli.main(argv) == 2
+        err = capsys.readouterr().err
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and key in lines[0] and str(bad) in lines[0], err
+        assert "Traceback" not in err
 
 
 def test_cli_reduce_info_flutter(tmp_path, capsys):
