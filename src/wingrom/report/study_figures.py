@@ -103,10 +103,13 @@ def fig_r2(result: StudyResult, model: str, out: Path, *, pool: FigurePool | Non
         ax.set_ylabel("1 − R²", fontsize=8)
         ax.set_title(f"{meth} / {elim}", fontsize=8, loc="left", pad=2, y=1.0)
         ax.grid(True, which="major", axis="y", alpha=0.3)
-    # orders are whole numbers; the shared axis labels only the bottom panel
+    # orders are whole numbers; the shared order axis is drawn under the bottom panel
+    # only, and its label is the figure's, so no panel measures its siblings' ticks
     axes[-1].xaxis.set_major_locator(MaxNLocator(nbins=6, integer=True))
+    for ax in axes[:-1]:
+        ax.xaxis.set_visible(False)
     axes[0].legend(loc="upper right", fontsize=7, frameon=False, ncol=4)
-    axes[-1].set_xlabel("reduced order")
+    fig.supxlabel("reduced order", fontsize=10)
     fig.suptitle(
         f"1 − R² of tip heave vs order, {MODEL_LABEL[model]}, {result.config.rate_hz:g} Hz "
         "(lower is better)",
