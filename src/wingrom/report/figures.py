@@ -220,7 +220,16 @@ class FigurePool:
         self._figures: dict[str, tuple[Figure, Any]] = {}
 
     def subplots(
-        self, name: str, *args: Any, figsize: tuple[float, float] = FIGURE_SIZE, **kwargs: Any
+        self,
+        name: str,
+        nrows: int = 1,
+        ncols: int = 1,
+        *,
+        figsize: tuple[float, float] = FIGURE_SIZE,
+        sharex: bool = False,
+        sharey: bool = False,
+        squeeze: bool = True,
+        gridspec_kw: dict[str, Any] | None = None,
     ) -> Any:
         """``(fig, axes)`` like :func:`_subplots`, reused for the same ``name`` and layout.
 
@@ -228,10 +237,14 @@ class FigurePool:
         ----------
         name : str
             The figure's kind; with the layout arguments it names the figure to reuse.
-        *args, **kwargs
-            Passed to :meth:`matplotlib.figure.Figure.subplots`.
+        nrows, ncols : int
+            The grid of axes.
         figsize : tuple of float
             Figure size, inches.
+        sharex, sharey, squeeze : bool
+            As in :meth:`matplotlib.figure.Figure.subplots`.
+        gridspec_kw : dict, optional
+            As in :meth:`matplotlib.figure.Figure.subplots`.
 
         Returns
         -------
@@ -244,6 +257,9 @@ class FigurePool:
         >>> len(axes)
         2
         """
+        kwargs = {"sharex": sharex, "sharey": sharey, "squeeze": squeeze}
+        kwargs["gridspec_kw"] = gridspec_kw
+        args = (nrows, ncols)
         key = repr((name, args, figsize, sorted(kwargs.items())))
         if key not in self._figures:
             self._figures[key] = _subplots(*args, figsize=figsize, **kwargs)

@@ -24,7 +24,7 @@ from .config import StudyConfig
 
 
 @dataclass
-class Setup:
+class CameraSetup:
     """The camera model of the wing at one airspeed, with what the filters need.
 
     Attributes
@@ -63,7 +63,11 @@ class Setup:
     truth: StateSpace  #: marker displacements + tip heave
 
 
-def setup(cfg: StudyConfig, V: float, damping: str = "modal") -> Setup:
+#: The name of :class:`CameraSetup` in v0.2.0.
+Setup = CameraSetup
+
+
+def setup(cfg: StudyConfig, V: float, damping: str = "modal") -> CameraSetup:
     """The camera model of the configured wing at airspeed ``V``.
 
     Parameters
@@ -77,7 +81,7 @@ def setup(cfg: StudyConfig, V: float, damping: str = "modal") -> Setup:
 
     Returns
     -------
-    Setup
+    CameraSetup
         Camera model, marker positions, camera and input intensities.
 
     Raises
@@ -105,15 +109,15 @@ def setup(cfg: StudyConfig, V: float, damping: str = "modal") -> Setup:
     cam = est.default_camera(wing, cfg.camera_rate_hz)
     cam_sys, z0 = est.camera_model(truth, cam, base, names, keep=("tip_heave",))
     sig = gust.wing_force_sigmas(wing.n_nodes, cfg.force_sigma, cfg.moment_sigma)
-    return Setup(cam_sys, z0, base, names, cam, sig, truth)
+    return CameraSetup(cam_sys, z0, base, names, cam, sig, truth)
 
 
-def filter_model(s: Setup, sys: StateSpace, cfg: StudyConfig) -> est.DiscreteModel:
+def filter_model(s: CameraSetup, sys: StateSpace, cfg: StudyConfig) -> est.DiscreteModel:
     """Filter model of ``sys`` (a camera model, full or reduced) at the frame rate.
 
     Parameters
     ----------
-    s : Setup
+    s : CameraSetup
         The camera set-up (pixel offsets and input intensities).
     sys : StateSpace
         The camera model ``s.cam_sys`` or a reduction of it.
@@ -161,12 +165,12 @@ def _check_measure_options(given: dict[str, Any]) -> None:
         )
 
 
-def record(s: Setup, cfg: StudyConfig, seed: int, **measure_kw: Any) -> dict[str, np.ndarray]:
+def record(s: CameraSetup, cfg: StudyConfig, seed: int, **measure_kw: Any) -> dict[str, np.ndarray]:
     """Truth and camera frames of one run.
 
     Parameters
     ----------
-    s : Setup
+    s : CameraSetup
         The camera set-up.
     cfg : StudyConfig
         The settings (record length, frame rate, pixel noise).

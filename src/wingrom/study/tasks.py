@@ -186,7 +186,7 @@ def failed_result(cfg: StudyConfig, task: Task, error: BaseException) -> TaskRes
 
 
 @dataclass(frozen=True)
-class Setup:
+class MethodSetup:
     """The work of one method on one model that every order shares, and its cost.
 
     Attributes
@@ -199,7 +199,7 @@ class Setup:
 
     Examples
     --------
-    >>> Setup(None, 0.0).hsv is None
+    >>> MethodSetup(None, 0.0).hsv is None
     True
     """
 
@@ -217,7 +217,7 @@ class Setup:
 
         Examples
         --------
-        >>> Setup(None, 0.0).hsv is None
+        >>> MethodSetup(None, 0.0).hsv is None
         True
         """
         return self.value.hsv if isinstance(self.value, Prepared) else None
@@ -244,7 +244,7 @@ def has_setup(method: str) -> bool:
     return catalog.entry(method).has_setup
 
 
-def method_setup(cfg: StudyConfig, method: str, prep: ModelInputs) -> Setup:
+def method_setup(cfg: StudyConfig, method: str, prep: ModelInputs) -> MethodSetup:
     """What the orders of ``method`` on ``prep``'s model share, computed once.
 
     Parameters
@@ -258,7 +258,7 @@ def method_setup(cfg: StudyConfig, method: str, prep: ModelInputs) -> Setup:
 
     Returns
     -------
-    Setup
+    MethodSetup
         The Gramians and their balancing (a Balancer), POD's snapshot modes, or nothing.
 
     Examples
@@ -271,7 +271,7 @@ def method_setup(cfg: StudyConfig, method: str, prep: ModelInputs) -> Setup:
     """
     t0 = time.perf_counter()
     value = _setup(cfg, method, prep)
-    return Setup(value, time.perf_counter() - t0)
+    return MethodSetup(value, time.perf_counter() - t0)
 
 
 def run_task(
@@ -279,7 +279,7 @@ def run_task(
     task: Task,
     prep: ModelInputs,
     blas_threads: int | None = None,
-    setup: Setup | None = None,
+    setup: MethodSetup | None = None,
 ) -> TaskResult:
     """Reduce, check and score one method at its eliminations and orders: a pure function.
 
@@ -293,7 +293,7 @@ def run_task(
         `wingrom.study.models.prepare_model` of ``task.model``.
     blas_threads : int or None
         Limit BLAS to this many threads (``None``: leave it).
-    setup : Setup, optional
+    setup : MethodSetup, optional
         :func:`method_setup` of the task's method and model (computed here if missing).
 
     Returns
@@ -346,7 +346,9 @@ def _instability(rom: Any) -> str:
     return "unstable"
 
 
-def _run_task(cfg: StudyConfig, task: Task, prep: ModelInputs, given: Setup | None) -> TaskResult:
+def _run_task(
+    cfg: StudyConfig, task: Task, prep: ModelInputs, given: MethodSetup | None
+) -> TaskResult:
     method = task.method
     done = given if given is not None else method_setup(cfg, method, prep)
     setup: Prepared = done.value
