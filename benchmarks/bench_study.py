@@ -103,7 +103,7 @@ def _max_difference(rows_a: list[dict], rows_b: list[dict]) -> float:
     return worst
 
 
-def main() -> None:
+def _main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--orders-step", type=int, default=1)
     ap.add_argument("--quick", action="store_true", help="every 6th order (--orders-step 6)")
@@ -193,4 +193,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    _main()
