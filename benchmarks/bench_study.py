@@ -37,9 +37,10 @@ from pathlib import Path
 import psutil
 from threadpoolctl import threadpool_info, threadpool_limits
 
+from wingrom.experiments.comparison import run_study
 from wingrom.files import write_text
 from wingrom.report import write_report
-from wingrom.study import StudyConfig, read_csv, run_study
+from wingrom.study import StudyConfig, read_csv
 from wingrom.study.executor import open_executor
 
 OUT = Path(__file__).resolve().parent / "results" / "study.json"
@@ -129,7 +130,7 @@ def _max_difference(rows_a: list[dict], rows_b: list[dict]) -> float:
     return worst
 
 
-def main() -> None:
+def _main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--orders-step", type=int, default=1)
     ap.add_argument("--quick", action="store_true", help="every 6th order (--orders-step 6)")
@@ -219,4 +220,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    _main()

@@ -852,7 +852,7 @@ def paper_table(result: StudyResult) -> list[list[str]]:
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study` (with ``hsv`` for the Fig. 6 claims).
+        From :func:`wingrom.experiments.comparison.run_study` (with ``hsv`` for the Fig. 6 claims).
 
     Returns
     -------
@@ -924,7 +924,7 @@ def psd_table(result: StudyResult) -> list[list[str]]:
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
 
     Returns
     -------

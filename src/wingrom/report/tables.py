@@ -21,7 +21,7 @@ def summary_table(result: StudyResult) -> list[list[str]]:
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
 
     Returns
     -------
@@ -30,16 +30,9 @@ def summary_table(result: StudyResult) -> list[list[str]]:
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> summary_table(result)[0][:4]
     ['model', 'method', 'elim', 'stable orders']
-
-    >>> tmp.cleanup()
     """
     cfg = result.config
     extra = [rate_key(r) for r in cfg.extra_rates_hz]
@@ -78,7 +71,7 @@ def stability_statement(result: StudyResult) -> str:
     Parameters
     ----------
     result : StudyResult
-        A finished study.
+        From :func:`wingrom.experiments.comparison.run_study`.
 
     Returns
     -------
@@ -87,8 +80,8 @@ def stability_statement(result: StudyResult) -> str:
 
     Examples
     --------
-    >>> from wingrom.study import StudyResult
-    >>> callable(stability_statement) and StudyResult is not None
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
+    >>> stability_statement(result).startswith("modal/")
     True
     """
     parts = []
@@ -159,7 +152,7 @@ def notes(result: StudyResult) -> list[str]:
     Parameters
     ----------
     result : StudyResult
-        From :func:`wingrom.study.run_study`.
+        From :func:`wingrom.experiments.comparison.run_study`.
 
     Returns
     -------
@@ -168,16 +161,9 @@ def notes(result: StudyResult) -> list[str]:
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.study import StudyConfig, run_study
-    >>> cfg = StudyConfig(n_sections=2, models=("modal",), methods=("mflmr",), orders=(2,),
-    ...                   paper_orders=(2,), duration=1.0, extra_rates_hz=(), jobs=1)
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> result = run_study(cfg, tmp.name, progress=False)
+    >>> result = small_study()  # run_study of a 2-section wing, shared by these examples
     >>> notes(result)[0][:40]
     "The wing is wingrom's own 28-state strip"
-
-    >>> tmp.cleanup()
     """
     cfg = result.config
     n = result.models[0].n
