@@ -27,12 +27,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
-import subprocess
 import sys
 import tempfile
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
 import cv2
@@ -40,6 +37,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
+from provenance import meta
 from synthetic_campaign import build, compare
 
 from wingrom.cli import main as wingrom
@@ -47,28 +45,6 @@ from wingrom.files import write_text
 from wingrom.vision import open_frames
 
 OUT = Path(__file__).resolve().parent / "results" / "campaign.json"
-
-
-def _meta(command: str) -> dict:
-    """Commit, date, command and cores of this measurement."""
-    try:
-        commit = subprocess.run(
-            ["git", "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            check=True,
-            cwd=Path(__file__).parent,
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
-    return {
-        "commit": commit,
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "command": command,
-        "cores": os.cpu_count(),
-        "threads": 1,
-        "python": platform.python_version(),
-    }
 
 
 def _main() -> None:
@@ -126,7 +102,8 @@ def _main() -> None:
         "true_flutter_speed": truth["flutter_speed"],
         "calibration": truth["calibration"],
         "comparison": compare(doc, truth),
-        **_meta(" ".join(["python", *sys.argv])),
+        **meta(__file__, " ".join(["python", *sys.argv])),
+        "threads": 1,
     }
     ident = float(np.sum([n["seconds"] for n in per]))
     track = float(np.sum([n["track_seconds"] for n in per]))

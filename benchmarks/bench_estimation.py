@@ -11,16 +11,12 @@ measured in the same run.
 from __future__ import annotations
 
 import json
-import os
-import platform
-import subprocess
-import sys
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-from threadpoolctl import threadpool_info, threadpool_limits
+from provenance import meta
+from threadpoolctl import threadpool_limits
 
 from wingrom import estimation
 from wingrom.files import write_text
@@ -28,28 +24,6 @@ from wingrom.reduction import Balancer
 from wingrom.study import config, scenario
 
 OUT = Path(__file__).resolve().parent / "results" / "estimation.json"
-
-
-def _meta() -> dict:
-    """Commit, date, command and machine (cores, BLAS libraries and threads) of this run."""
-    here = Path(__file__).resolve().parent
-    git = subprocess.run(
-        ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=False
-    )
-    with threadpool_limits(limits=1):
-        blas = [
-            {"library": i["internal_api"], "version": i.get("version"), "threads": i["num_threads"]}
-            for i in threadpool_info()
-        ]
-    return {
-        "commit": git.stdout.strip() or "unknown",
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "command": " ".join(["python", f"benchmarks/{Path(__file__).name}", *sys.argv[1:]]),
-        "cores": os.cpu_count(),
-        "blas": blas,
-        "python": platform.python_version(),
-        "platform": platform.platform(),
-    }
 
 
 def rate(fn, frames: np.ndarray, repeats: int = 3) -> float:
@@ -89,7 +63,7 @@ def main() -> None:
     out["full_ss_over_full_kf"] = out["full_ss_hz"] / out["full_kf_hz"]
     out["states"] = {"full": s.cam_sys.n, "reduced": rom.n, "measurements": int(s.z0.size)}
     out["camera_fps"] = cfg.camera_rate_hz
-    out.update(_meta())
+    out.update(meta(__file__))
     OUT.parent.mkdir(parents=True, exist_ok=True)
     write_text(OUT, json.dumps(out, indent=2) + "\n")
     print(json.dumps(out, indent=2))

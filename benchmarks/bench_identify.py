@@ -23,17 +23,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
-import subprocess
-import sys
 import tempfile
 import time
 import warnings
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
+from provenance import meta
 from threadpoolctl import threadpool_limits
 
 from wingrom.aero import flutter
@@ -46,27 +42,6 @@ from wingrom.files import write_text
 OUT = Path(__file__).resolve().parent / "results" / "identify.json"
 DIST = np.array([-0.15, 0.02, 0.0, 0.0, 0.0])
 RATE = 200.0
-
-
-def _meta() -> dict:
-    try:
-        commit = subprocess.run(
-            ["git", "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            check=True,
-            cwd=Path(__file__).parent,
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
-    return {
-        "commit": commit,
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "command": " ".join(["python", *sys.argv]),
-        "cores": os.cpu_count(),
-        "threads": 1,
-        "python": platform.python_version(),
-    }
 
 
 def _pyoma(z: np.ndarray, lags: int, freqs: list[float]) -> tuple[np.ndarray, np.ndarray]:
@@ -184,7 +159,8 @@ def _main() -> None:
         "seconds_pyoma2": t_pyoma,
         "time_ratio_pyoma2_over_wingrom": t_pyoma / t_ours,
         "rows": rows,
-        **_meta(),
+        **meta(__file__),
+        "threads": 1,
     }
     print(json.dumps({k: v for k, v in res.items() if k != "rows"}, indent=2))
     write_text(OUT, json.dumps(res, indent=2) + "\n")

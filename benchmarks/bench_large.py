@@ -24,42 +24,19 @@ from __future__ import annotations
 
 import json
 import os
-import platform
 import resource
 import subprocess
 import sys
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-from threadpoolctl import threadpool_info, threadpool_limits
+from provenance import meta
+from threadpoolctl import threadpool_limits
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = Path(os.environ.get("WINGROM_SHARED", ROOT.parent / "shared")) / "benchmarks"
 OUT = ROOT / "benchmarks" / "results" / "large.json"
-
-
-def _meta() -> dict:
-    """Commit, date, command and machine (cores, BLAS libraries and threads) of this run."""
-    here = Path(__file__).resolve().parent
-    git = subprocess.run(
-        ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=False
-    )
-    with threadpool_limits(limits=1):
-        blas = [
-            {"library": i["internal_api"], "version": i.get("version"), "threads": i["num_threads"]}
-            for i in threadpool_info()
-        ]
-    return {
-        "commit": git.stdout.strip() or "unknown",
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "command": " ".join(["python", f"benchmarks/{Path(__file__).name}", *sys.argv[1:]]),
-        "cores": os.cpu_count(),
-        "blas": blas,
-        "python": platform.python_version(),
-        "platform": platform.platform(),
-    }
 
 
 MODELS = {
@@ -119,7 +96,6 @@ def _checks(sys, bals: dict) -> dict:
 
 def run_one(model: str, tool: str) -> dict:
     """One (model, tool) pair, in this process (called in a subprocess by main)."""
-    from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=1):
         import wingrom as wr
@@ -172,7 +148,6 @@ def run_one(model: str, tool: str) -> dict:
 
 def run_checks(model: str) -> dict:
     """The stability and error-bound checks on one model (a subprocess of its own)."""
-    from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=1):
         import wingrom as wr
@@ -271,7 +246,7 @@ def main() -> None:
     if "--no-checks" in sys.argv and OUT.is_file():  # keep the checks of the last full run
         checks = json.loads(OUT.read_text()).get("checks", [])
     result = {
-        **_meta(),
+        **meta(__file__),
         "blas_threads": 1,
         "order": ORDER,
         "mflmr_band_rad_s": BAND,

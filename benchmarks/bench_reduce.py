@@ -8,15 +8,12 @@ from __future__ import annotations
 
 import json
 import os
-import platform
-import subprocess
-import sys
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
 import control
 import numpy as np
+from provenance import meta
 from threadpoolctl import threadpool_info, threadpool_limits
 
 import wingrom as wr
@@ -27,28 +24,6 @@ from wingrom.study import StudyConfig
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = Path(os.environ.get("WINGROM_SHARED", ROOT.parent / "shared")) / "benchmarks"
 OUT = ROOT / "benchmarks" / "results" / "reduce.json"
-
-
-def _meta() -> dict:
-    """Commit, date, command and machine (cores, BLAS libraries and threads) of this run."""
-    here = Path(__file__).resolve().parent
-    git = subprocess.run(
-        ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=False
-    )
-    with threadpool_limits(limits=1):
-        blas = [
-            {"library": i["internal_api"], "version": i.get("version"), "threads": i["num_threads"]}
-            for i in threadpool_info()
-        ]
-    return {
-        "commit": git.stdout.strip() or "unknown",
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "command": " ".join(["python", f"benchmarks/{Path(__file__).name}", *sys.argv[1:]]),
-        "cores": os.cpu_count(),
-        "blas": blas,
-        "python": platform.python_version(),
-        "platform": platform.platform(),
-    }
 
 
 def synthetic(n: int, seed: int = 0) -> wr.StateSpace:
@@ -143,7 +118,7 @@ def main() -> None:
     write_text(
         OUT,
         json.dumps(
-            {**_meta(), "blas_in_run": blas, "results": rows},
+            {**meta(__file__), "blas_in_run": blas, "results": rows},
             indent=2,
         )
         + "\n",

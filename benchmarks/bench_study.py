@@ -25,17 +25,14 @@ import dataclasses
 import json
 import math
 import os
-import platform
-import subprocess
-import sys
 import tempfile
 import threading
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
 import psutil
-from threadpoolctl import threadpool_info, threadpool_limits
+from provenance import meta
+from threadpoolctl import threadpool_limits
 
 from wingrom.experiments.comparison import run_study
 from wingrom.files import write_text
@@ -44,28 +41,6 @@ from wingrom.study import StudyConfig, read_csv
 from wingrom.study.executor import open_executor
 
 OUT = Path(__file__).resolve().parent / "results" / "study.json"
-
-
-def _meta() -> dict:
-    """Commit, date, command and machine (cores, BLAS libraries and threads) of this run."""
-    here = Path(__file__).resolve().parent
-    git = subprocess.run(
-        ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=False
-    )
-    with threadpool_limits(limits=1):
-        blas = [
-            {"library": i["internal_api"], "version": i.get("version"), "threads": i["num_threads"]}
-            for i in threadpool_info()
-        ]
-    return {
-        "commit": git.stdout.strip() or "unknown",
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "command": " ".join(["python", f"benchmarks/{Path(__file__).name}", *sys.argv[1:]]),
-        "cores": os.cpu_count(),
-        "blas": blas,
-        "python": platform.python_version(),
-        "platform": platform.platform(),
-    }
 
 
 class _ChildCpu:
@@ -175,7 +150,7 @@ def _main() -> None:
     t_serial, t_local = min(serial), min(local)
     reduce_s = sum(r["seconds"] for r in rows_s if r["seconds"] == r["seconds"])
     out = {
-        **_meta(),
+        **meta(__file__),
         "subset": {
             "models": list(cfg.models),
             "methods": list(cfg.methods),

@@ -14,17 +14,13 @@ BLAS and OpenCV are pinned to one thread. Writes benchmarks/results/tracking.jso
 from __future__ import annotations
 
 import json
-import os
-import platform
-import subprocess
-import sys
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
 import cv2
 import numpy as np
-from threadpoolctl import threadpool_info, threadpool_limits
+from provenance import meta
+from threadpoolctl import threadpool_limits
 
 from wingrom import estimation as est
 from wingrom.aero import build_wing, gust
@@ -36,28 +32,6 @@ from wingrom.vision import aided, trackers
 from wingrom.vision.render import Appearance, Renderer, scaled_camera
 
 OUT = Path(__file__).resolve().parent / "results" / "tracking.json"
-
-
-def _meta() -> dict:
-    """Commit, date, command and machine (cores, BLAS libraries and threads) of this run."""
-    here = Path(__file__).resolve().parent
-    git = subprocess.run(
-        ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=False
-    )
-    with threadpool_limits(limits=1):
-        blas = [
-            {"library": i["internal_api"], "version": i.get("version"), "threads": i["num_threads"]}
-            for i in threadpool_info()
-        ]
-    return {
-        "commit": git.stdout.strip() or "unknown",
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "command": " ".join(["python", f"benchmarks/{Path(__file__).name}", *sys.argv[1:]]),
-        "cores": os.cpu_count(),
-        "blas": blas,
-        "python": platform.python_version(),
-        "platform": platform.platform(),
-    }
 
 
 FRAMES = {"centroid": 300, "kcf": 40, "mosse": 100, "csrt": 8}
@@ -140,7 +114,7 @@ def main() -> None:
     out["kcf_keeps_up_to_hz"] = kcf
     out["kcf_fraction_of_paper_130_hz"] = round(kcf / 130.0, 4)
     out["camera_fps"] = cfg.camera_rate_hz
-    out.update(_meta())
+    out.update(meta(__file__))
     OUT.parent.mkdir(parents=True, exist_ok=True)
     write_text(OUT, json.dumps(out, indent=2) + "\n")
     print(json.dumps(out, indent=2))

@@ -7,43 +7,17 @@ computation of the 182-state A (the unit of work of a sweep).
 from __future__ import annotations
 
 import json
-import os
-import platform
-import subprocess
-import sys
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-from threadpoolctl import threadpool_info, threadpool_limits
+from provenance import meta
+from threadpoolctl import threadpool_limits
 
 from wingrom import aero
 from wingrom.files import write_text
 
 OUT = Path(__file__).resolve().parent / "results" / "wing.json"
-
-
-def _meta() -> dict:
-    """Commit, date, command and machine (cores, BLAS libraries and threads) of this run."""
-    here = Path(__file__).resolve().parent
-    git = subprocess.run(
-        ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=False
-    )
-    with threadpool_limits(limits=1):
-        blas = [
-            {"library": i["internal_api"], "version": i.get("version"), "threads": i["num_threads"]}
-            for i in threadpool_info()
-        ]
-    return {
-        "commit": git.stdout.strip() or "unknown",
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "command": " ".join(["python", f"benchmarks/{Path(__file__).name}", *sys.argv[1:]]),
-        "cores": os.cpu_count(),
-        "blas": blas,
-        "python": platform.python_version(),
-        "platform": platform.platform(),
-    }
 
 
 def main() -> None:
@@ -59,7 +33,7 @@ def main() -> None:
         res = aero.flutter(wing, speeds=np.linspace(5.0, 200.0, 400))
         t_sweep = time.perf_counter() - t
     out = {
-        **_meta(),
+        **meta(__file__),
         "build_s": t_build,
         "eig_182_s": t_eig,
         "flutter_sweep_400_s": t_sweep,

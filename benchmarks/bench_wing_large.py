@@ -27,45 +27,19 @@ Run: ``python benchmarks/bench_wing_large.py`` (about 5-10 minutes on this machi
 from __future__ import annotations
 
 import json
-import os
-import platform
-import subprocess
-import sys
 import time
 import warnings
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-from threadpoolctl import threadpool_info, threadpool_limits
+from provenance import meta
+from threadpoolctl import threadpool_limits
 
 from wingrom.errors import WingromError
 from wingrom.lti import hz_to_rad
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results" / "wing_large.json"
-
-
-def _meta() -> dict:
-    """Commit, date, command and machine (cores, BLAS libraries and threads) of this run."""
-    here = Path(__file__).resolve().parent
-    git = subprocess.run(
-        ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=False
-    )
-    with threadpool_limits(limits=1):
-        blas = [
-            {"library": i["internal_api"], "version": i.get("version"), "threads": i["num_threads"]}
-            for i in threadpool_info()
-        ]
-    return {
-        "commit": git.stdout.strip() or "unknown",
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "command": " ".join(["python", f"benchmarks/{Path(__file__).name}", *sys.argv[1:]]),
-        "cores": os.cpu_count(),
-        "blas": blas,
-        "python": platform.python_version(),
-        "platform": platform.platform(),
-    }
 
 
 SPEEDS_40 = np.linspace(40.0, 100.0, 13)
@@ -243,7 +217,6 @@ def _reduce(wing, sections: int, method: str, dense_reference: bool) -> dict:
 
 
 def main() -> None:
-    from threadpoolctl import threadpool_limits
 
     from wingrom import aero
     from wingrom.files import write_text
@@ -305,7 +278,7 @@ def main() -> None:
                 + f", {r['seconds']:.1f} s"
             )
     result = {
-        **_meta(),
+        **meta(__file__),
         "blas_threads": 1,
         "flutter_40": f40,
         "flutter_500": f500,
