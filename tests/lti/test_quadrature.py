@@ -54,6 +54,25 @@ def test_axis_gramians_solve_the_lyapunov_equations():
     np.testing.assert_allclose(s[:k], hsv[:k].real, rtol=0, atol=1e-8 * hsv[0].real)
 
 
+def _row_scaled_descriptor():
+    """``E x' = A x + B u`` with ``E, A`` diagonal and equation 0 multiplied by ``1e-16``.
+
+    The pencil's raw pivots are 16 decades apart at every ``nu``, as in a fine wing's
+    ``j nu E - A`` in the quadrature's tail; the scaling changes no Gramian.
+    """
+    s = np.array([1e-16, 1.0, 1.0])
+    e, a, b = s, s * np.array([-1.0, -10.0, -1e3]), s
+    g = SparseStateSpace(sp.diags(a), b[:, None], np.ones((1, 3)), E=sp.diags(e))
+    # A X E^T + E X A^T + b b^T = 0 entrywise for diagonal E and A
+    return g, -np.outer(b, b) / (np.outer(a, e) + np.outer(e, a))
+
+
+def test_axis_gramians_of_a_badly_scaled_descriptor_system():
+    g, X = _row_scaled_descriptor()
+    (rc, _), _ = axis_gramians(g)
+    assert np.allclose(rc.Z @ rc.Z.T, X, rtol=1e-9, atol=1e-12 * np.abs(X).max())
+
+
 def test_axis_gramians_take_any_right_hand_side():
     """``A X E^T + E X A^T + F F^T = 0`` checked by its own residual."""
     g = _random_descriptor(n=40, seed=3)

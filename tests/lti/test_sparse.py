@@ -223,15 +223,25 @@ def test_sparse_wing_equals_the_dense_model():
 
 
 def test_sparse_lu_pivot_probe_reads_the_pivots_only_when_needed():
-    """The probe passes a well-conditioned matrix; a pivot 1e-17 of the largest (not an
-    exact zero, which SuperLU accepts) fails it and the exact pivot test raises."""
+    """The probe passes a well-conditioned matrix; a badly scaled diagonal (pivot 1e-17 of
+    the largest) fails it, and the pivot test, on the equilibrated matrix, accepts it."""
     import scipy.sparse.linalg as spla
 
     from wingrom.lti.sparse import _solve_probe_is_benign, sparse_lu
 
     good = sp.csc_matrix(sp.diags([4.0, 5.0, 6.0]) + sp.eye(3, k=1))
     assert _solve_probe_is_benign(spla.splu(good), good)
-    bad = sp.csc_matrix(sp.diags([1.0, 1e-17, 2.0]))
-    assert not _solve_probe_is_benign(spla.splu(bad), bad)
-    with pytest.raises(WingromError, match=r"^x: M is numerically singular \(pivots 2 \.\.\."):
+    scaled = sp.csc_matrix(sp.diags([1.0, 1e-17, 2.0]))
+    assert not _solve_probe_is_benign(spla.splu(scaled), scaled)
+    x = sparse_lu(scaled, "x", "M").solve(np.ones(3))
+    assert np.array_equal(x, [1.0, 1e17, 0.5])  # a diagonal solve is exact
+
+
+def test_sparse_lu_refuses_a_matrix_singular_whatever_its_scaling():
+    """Rows ``[1, 1]`` and ``[1, 1 + eps]``: a pivot of ``eps`` that no scaling removes."""
+    from wingrom.lti.sparse import sparse_lu
+
+    eps = np.finfo(float).eps
+    bad = sp.csc_matrix(np.array([[1.0, 1.0, 0.0], [1.0, 1.0 + eps, 0.0], [0.0, 0.0, 1e-30]]))
+    with pytest.raises(WingromError, match=r"^x: M is numerically singular \(pivots .* after row"):
         sparse_lu(bad, "x", "M")

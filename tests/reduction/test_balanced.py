@@ -366,3 +366,26 @@ def test_bad_input_raises_named_error(call, err, name):
         call()
     assert isinstance(exc.value, wr.WingromError)
     assert str(exc.value).startswith(name)
+
+
+def test_spread_response_matches_python_control_at_the_lightest_damped_resonances():
+    """The error floor's evaluation of the balanced side (one Hessenberg form, banded LU)
+    against python-control's frequency response, at the frequencies it picks."""
+    import control
+
+    from wingrom.reduction.balanced import _hessenberg_response, _spread_frequencies
+
+    rng = np.random.default_rng(3)
+    k = 40
+    wn, zeta = 10.0 ** rng.uniform(0, 3, k), rng.uniform(0.001, 0.05, k)
+    ev = np.concatenate([-zeta * wn + 1j * wn * np.sqrt(1 - zeta**2), [-5.0]])
+    w = _spread_frequencies(np.concatenate([ev, ev.conj()]), 8)
+    assert w.size <= 2 * 8 + 1 and w[0] == 0.0
+    assert np.abs(ev[np.argmin(np.abs(ev.real))].imag) in w  # the lightest-damped resonance
+    assert np.abs(ev[np.argmin(-ev.real / np.abs(ev))].imag) in w
+    n = 12
+    A = rng.standard_normal((n, n)) - 4.0 * np.eye(n)
+    B, C, D = rng.standard_normal((n, 2)), rng.standard_normal((3, n)), rng.standard_normal((3, 2))
+    G = _hessenberg_response(A, B, C, D, w)
+    ref = control.StateSpace(A, B, C, D).frequency_response(w).fresp
+    assert np.allclose(G, ref, rtol=1e-10, atol=1e-12)

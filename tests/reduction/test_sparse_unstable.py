@@ -13,6 +13,7 @@ from wingrom.lti.sparse import SparseStateSpace
 from wingrom.reduction.sparse_unstable import (
     MissedUnstableError,
     certify_factors,
+    probe_stability,
     sparse_split,
     unstable_eigenvalues,
 )
@@ -147,3 +148,13 @@ def test_wing_above_flutter_keeps_the_flutter_pair_or_refuses_naming_solver():
                 assert str(exc).startswith("solver: "), str(exc)
                 continue
         np.testing.assert_allclose(np.sort_complex(bal.unstable.poles()), exact, rtol=1e-8)
+
+
+def test_the_certificate_holds_for_a_stable_descriptor_system_with_a_badly_scaled_equation():
+    """Equation 0 multiplied by 1e-16: the raw pivots of ``j nu E - A`` (and of ``E``) are
+    16 decades apart at every probe frequency, yet the system is the stable diagonal one
+    ``x' = diag(-1, -10, -1e3) x + u``; its certificate must not call it singular."""
+    s = np.array([1e-16, 1.0, 1.0])
+    a = np.array([-1.0, -10.0, -1e3])
+    g = SparseStateSpace(sp.diags(s * a), s[:, None], np.ones((1, 3)), E=sp.diags(s))
+    assert probe_stability(g) < 1e-8

@@ -69,14 +69,28 @@ def _solve_probe_is_benign(lu: spla.SuperLU, M: sp.spmatrix) -> bool:
     return bool(np.isfinite(growth)) and growth <= 1e-3 / (n * np.finfo(float).eps)
 
 
+def _equilibrated(M: sp.csc_matrix) -> sp.csc_matrix:
+    """``R M C``: rows of ``M`` scaled to largest entry 1, then columns (LAPACK ``geequ``)."""
+    tiny = np.finfo(float).tiny
+    absM = abs(M)
+    r = 1.0 / np.maximum(absM.max(axis=1).toarray().ravel(), tiny)
+    c = 1.0 / np.maximum((sp.diags(r) @ absM).max(axis=0).toarray().ravel(), tiny)
+    return sp.csc_matrix(sp.diags(r) @ M @ sp.diags(c))
+
+
 def sparse_lu(M: sp.spmatrix, name: str, what: str) -> spla.SuperLU:
     """``splu(M)`` with a small-pivot check; raises naming ``name`` and ``what`` if singular.
 
     A pivot below ``eps`` times the largest (in modulus) counts as zero: SuperLU itself
-    only stops at exactly zero pivots. (Not ``n eps``: a badly scaled but regular
-    descriptor matrix, e.g. a wing's with stiffness ``1e12`` beside lag states of order
-    one, has pivots 13 decades apart.) The pivots are read (``lu.U``) only when one
-    probe solve does not already rule a tiny pivot out (:func:`_solve_probe_is_benign`).
+    only stops at exactly zero pivots. When the raw pivots fail that, the row- and
+    column-equilibrated matrix (:func:`_equilibrated`) is factored and its pivots decide,
+    so the test does not depend on the units of the states or equations: a badly
+    scaled but regular descriptor matrix
+    (a 500-section wing's ``j nu E - A`` in the quadrature's tail, ``nu ~ 1e7``, with
+    stiffness beside lag states of order one) has raw pivots more than 16 decades apart,
+    and a diagonal matrix is regular whatever its entries. The pivots are read
+    (``lu.U``) only when one probe solve does not already rule a tiny pivot out
+    (:func:`_solve_probe_is_benign`).
 
     Parameters
     ----------
@@ -115,12 +129,20 @@ def sparse_lu(M: sp.spmatrix, name: str, what: str) -> spla.SuperLU:
     if _solve_probe_is_benign(lu, M):
         return lu
     d = np.abs(lu.U.diagonal())
-    if d.size and d.min() <= np.finfo(float).eps * d.max():
-        raise WingromError(
-            f"{name}: {what} is numerically singular (pivots {d.max():.3g} ... {d.min():.3g}); "
-            "check the matrices (a stable system with nonsingular E gives nonsingular "
-            "shifted matrices)"
-        )
+    eps = np.finfo(float).eps
+    if d.size and d.min() <= eps * d.max():
+        # tiny raw pivots: singular, or only badly scaled; the equilibrated matrix's own
+        # factorisation (pivots chosen for it) tells which
+        try:
+            d = np.abs(spla.splu(_equilibrated(M), permc_spec="COLAMD").U.diagonal())
+        except RuntimeError:  # an exactly zero pivot
+            d = np.r_[d.max(), 0.0]
+        if d.min() <= eps * d.max():
+            raise WingromError(
+                f"{name}: {what} is numerically singular (pivots {d.max():.3g} ... "
+                f"{d.min():.3g} after row and column scaling); check the matrices (a stable "
+                "system with nonsingular E gives nonsingular shifted matrices)"
+            )
     return lu
 
 

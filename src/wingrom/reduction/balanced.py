@@ -105,6 +105,56 @@ def _svd_low_rank(M: np.ndarray, rank_tol: float) -> tuple[np.ndarray, np.ndarra
 #: ``reduce`` warns when the error floor exceeds this share of the a-priori bound.
 FLOOR_SHARE = 0.1
 
+#: Resonances picked by each of two criteria (smallest ``|Re l|``, smallest damping ratio)
+#: at which the model's own rounding is measured (``Balancer.error_floor``).
+SPREAD_RESONANCES = 24
+
+
+def _spread_frequencies(ev: np.ndarray, k: int) -> np.ndarray:
+    """``0`` and ``|Im l|`` of the ``k`` eigenvalues nearest the axis and the ``k`` least damped.
+
+    Near ``j |Im l|`` the resolvent grows like ``1 / |Re l|``, and with it the rounding of
+    ``G``: the largest spread sits at the lightly damped resonances (a stiff wing-like
+    system: at its smallest ``|Re l|``; a clustered one: 15th of 35 by ``|Re l|``), so a
+    bounded set of them replaces all ``n / 2``.
+    """
+    up = ev[ev.imag >= 0]
+    if up.size == 0:
+        return np.zeros(1)
+    zeta = np.abs(up.real) / np.maximum(np.abs(up), np.finfo(float).tiny)
+    pick = np.concatenate([np.argsort(np.abs(up.real))[:k], np.argsort(zeta)[:k]])
+    return np.unique(np.concatenate([[0.0], np.abs(up[pick].imag)]))
+
+
+def _hessenberg_response(
+    A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, w: np.ndarray
+) -> np.ndarray:
+    """``G(j w)`` through one Hessenberg form of ``A``: ``O(n^2 m)`` per frequency.
+
+    ``A = Q H Q^T`` costs a fifth of a Schur form; ``j w I - H`` is banded with one
+    subdiagonal, so LAPACK's banded LU (partial pivoting) solves it in ``O(n^2)``.
+    Returns the ``(p, m, len(w))`` layout of :meth:`StateSpace.freqresp`; a frequency
+    at a pole (an exactly singular ``j w I - H``) gives ``inf`` (never hit at ``|Im l|``
+    of a stable ``A``).
+    """
+    n = A.shape[0]
+    H, Q = sla.hessenberg(A, calc_q=True, check_finite=False)
+    Bh, Ch = (Q.T @ B).astype(complex), C @ Q
+    # LAPACK band storage with kl = 1, ku = n - 1 and kl extra rows for the fill-in:
+    # entry (i, j) at row kl + ku + i - j, the diagonal at row n
+    i, j = np.triu_indices(n, -1)
+    band = np.zeros((n + 2, n), dtype=complex)
+    band[n + i - j, j] = -H[i, j]
+    (gbsv,) = sla.get_lapack_funcs(("gbsv",), (band,))
+    out = np.empty((C.shape[0], B.shape[1], w.size), dtype=complex)
+    for k, wk in enumerate(w):
+        ab = band.copy()
+        ab[n] += 1j * wk
+        _, _, X, info = gbsv(1, n - 1, ab, Bh, overwrite_ab=1)
+        out[:, :, k] = np.inf if info > 0 else Ch @ X + D
+    return out
+
+
 #: Inputs or outputs beyond which the low-rank path is warned about before it starts.
 WIDE_LOWRANK = 16
 
@@ -725,9 +775,10 @@ class Balancer:
         norm ``sigma_1``. The floor is ``2 sigma_1 max(n eps, ||W^T T - I||_2)`` (times
         ``||K|| ||L||`` for ``"mflmr"``), and at least twice the spread of the full
         transfer function between the working and the balanced coordinates (dense path,
-        at the resonance frequencies): what the realisation itself carries in rounding,
-        measured rather than bounded (a first-order bound, ``eps ||A|| ||C R|| ||R B||``,
-        is 1.3 on the stiff system where the measured spread is 0.01). An estimate of the
+        at most ``2 SPREAD_RESONANCES + 1`` frequencies: 0 and the most lightly damped
+        resonances): what the realisation itself carries in rounding, measured rather
+        than bounded (a first-order bound, ``eps ||A|| ||C R|| ||R B||``, is 1.3 on the
+        stiff system where the measured spread is 0.01). An estimate of the
         level below which neither the bound nor the model's actual error can be trusted.
         On a stiff system (``|A|`` to 3.7e10, 0.1-5 % damping) SLICOT AB09AD's order-16
         models miss the bound too (grid errors 0.055 and 0.100 with and without its scaling,
@@ -782,22 +833,27 @@ class Balancer:
     def _model_spread(self) -> float:
         """How far double precision fixes the transfer function itself (dense path).
 
-        The largest difference, over the resonance frequencies ``|Im l|`` (and 0), between
-        ``G(j w)`` evaluated in the working coordinates and in the balanced ones (the full
-        balanced realisation of :meth:`balanced_realization`): two evaluations of one
-        transfer function, so their difference is rounding the realisation carries. A
-        stiff, lightly damped model (``|A|`` to ``1e10``) measured 0.0102 between its given
-        and its exact modal realisation, at ``|G| = 736``; no reduced model can be
-        verified closer than that.
+        The largest difference, at the frequencies of :func:`_spread_frequencies` (the
+        most lightly damped resonances), between ``G(j w)`` evaluated in the working
+        coordinates and in the balanced ones (the full balanced realisation of
+        :meth:`balanced_realization`): two evaluations of one transfer function, so their
+        difference is rounding the realisation carries. A stiff, lightly damped model
+        (``|A|`` to ``1e10``) measured 0.0102 between its given and its exact modal
+        realisation, at ``|G| = 736``; no reduced model can be verified closer than that.
+        The working side reuses the Schur form every solve shares; the balanced side is
+        factored on its own (a Hessenberg form, backward stable, a fifth of a Schur
+        form's cost), so the rounding of forming ``A_b`` is part of what is measured.
         """
         if self._spread is None:
             self._spread = 0.0
             if self.schur is not None and self.nmin > self.nu:
-                ev = self.schur.eigenvalues
-                w = np.unique(np.concatenate([[0.0], np.abs(ev.imag)]))
+                w = _spread_frequencies(self.schur.eigenvalues, SPREAD_RESONANCES)
                 Ab, Bb, Cb = self.balanced_realization()
-                bal = StateSpace(Ab, Bb, Cb, self._work.D)
-                diff = np.abs(self._work.freqresp(w) - bal.freqresp(w))
+                work = self._work
+                # self.schur factors work.A exactly (the split keeps its form), so the
+                # working response needs no second Schur decomposition
+                vars(work).setdefault("schur", self.schur)
+                diff = np.abs(work.freqresp(w) - _hessenberg_response(Ab, Bb, Cb, work.D, w))
                 self._spread = float(np.max(diff)) if diff.size else 0.0
         return self._spread
 
