@@ -87,7 +87,7 @@ def sparse_lu(M: sp.spmatrix, name: str, what: str) -> spla.SuperLU:
     so the test does not depend on the units of the states or equations: a badly
     scaled but regular descriptor matrix
     (a 500-section wing's ``j nu E - A`` in the quadrature's tail, ``nu ~ 1e7``, with
-    stiffness beside lag states of order one) has raw pivots more than 16 decades apart,
+    stiffness beside lag states of order one) has raw pivots over 15.6 decades apart,
     and a diagonal matrix is regular whatever its entries. The pivots are read
     (``lu.U``) only when one probe solve does not already rule a tiny pivot out
     (:func:`_solve_probe_is_benign`).
