@@ -246,11 +246,11 @@ def test_exported_schedule_compiles_and_reproduces_each_controller(run):
         ny, nu = ys.shape[1], ref.shape[1]
         # double: 1e-12 of the reference (numpy's double run of the saved map itself
         # deviates by up to 7e-12 on these maps). float: its inputs are single precision,
-        # so its reference is the exact map on the rounded measurements; its own
-        # arithmetic on these controllers reaches 3e-4
+        # so its reference is the exact map on the rounded measurements (its double-float
+        # state and coefficients keep its own arithmetic far below the float rounding of u)
         for prefix, rtol, target in (
             ("wingrom_controller", 1e-12, ref),
-            ("wingrom_controller_f", 1e-3, ref_f),
+            ("wingrom_controller_f", 1e-5, ref_f),
         ):
             so, ctype = build(folder, prefix)
             getattr(so, f"{prefix}_reset")()
