@@ -1,6 +1,7 @@
 """Exported C controllers compiled with the system C compiler and run against the Python map."""
 
 import os
+import re
 
 import numpy as np
 import pytest
@@ -54,6 +55,10 @@ def test_compiled_controller_reproduces_python_for_10000_steps(tmp_path):
     assert "void wingrom_controller_step(const double y[WINGROM_NY], double u[WINGROM_NU]);" in (
         header
     )
+
+    # the float variant is float arithmetic only: no double and no library call in its code
+    code = re.sub(r"/\*.*?\*/", "", (tmp_path / "wingrom_controller_f.c").read_text(), flags=re.S)
+    assert "double" not in code and "math.h" not in code and "fma" not in code
 
     ys, ref = _closed_loop(plant, k, 10_000)
     assert np.max(np.abs(ref)) > 0

@@ -17,14 +17,27 @@ increment form (``xc+ = xc + (T - I) xc + B' y``, ``u = C' xc``; the same input-
 the saved realisation): coefficients of a slow pole ``a`` near 1 would otherwise change the
 low-frequency gain by ``eps / (1 - a)``, and an ill-conditioned saved realisation loses
 digits in its own arithmetic (on the wing's controllers, up to 7e-12 over 10,000 frames in
-double where this form, transformed in extended precision, stays within 3e-13). A
+double where this form, transformed in extended precision, stays within 3e-13). The float
+variant uses float operations only but holds the state and the coefficients as pairs of
+floats ``hi + lo`` (double-float arithmetic by error-free transformations, about 44
+significant bits): plain float arithmetic reaches 3e-4 of the output of the wing's lightly
+damped controllers over 10,000 frames, the pairs keep it at the final rounding of ``u``
+(below 5e-8). It needs a compiler that neither reassociates nor contracts float
+expressions (no ``-ffast-math``; its header says so). A
 measurement the camera lost must be replaced by the caller (for example by the prediction
 ``H xc``); the Python controller's re-solved gains for subsets of markers are not part of
 the exported map.
 
 References
 ----------
-ISO/IEC 9899:1999 (C99), Sec. 5.2.4.2.2 (``DBL_DECIMAL_DIG`` = 17, ``FLT_DECIMAL_DIG`` = 9).
+ISO/IEC 9899:1999 (C99), Sec. 5.2.4.2.2 (``DBL_DECIMAL_DIG`` = 17, ``FLT_DECIMAL_DIG`` = 9,
+``FLT_EVAL_METHOD``).
+
+T. J. Dekker, "A floating-point technique for extending the available precision",
+Numer. Math. 18 (1971) 224-242 (the split and the exact product).
+
+T. Ogita, S. M. Rump, S. Oishi, "Accurate sum and dot product", SIAM J. Sci. Comput. 26
+(2005) 1955-1988 (TwoSum and the compensated dot product Dot2).
 """
 
 from __future__ import annotations
