@@ -125,6 +125,7 @@ def main() -> None:
         "python_over_c_double": round(py_ns / double_ns, 1),
         "frame_period_ns": round(period_ns, 1),
         "c_double_fraction_of_frame": round(double_ns / period_ns, 6),
+        "c_float_fraction_of_frame": round(float_ns / period_ns, 6),
         "commit": commit,
         "date": datetime.now(UTC).isoformat(timespec="seconds"),
         "machine": {
@@ -139,7 +140,8 @@ def main() -> None:
     print(
         f"C step (double) {double_ns:.0f} ns, (float) {float_ns:.0f} ns; numpy {py_ns:.0f} ns "
         f"({py_ns / double_ns:.1f}x the C step); frame period {period_ns / 1e3:.0f} us: "
-        f"the C step takes {100 * double_ns / period_ns:.3f} % of it"
+        f"the C step takes {100 * double_ns / period_ns:.3f} % (double), "
+        f"{100 * float_ns / period_ns:.3f} % (float) of it"
     )
     write_text(OUT, json.dumps(res, indent=2) + "\n")
 
