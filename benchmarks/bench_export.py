@@ -58,7 +58,7 @@ int main(void)
 """
 
 
-def default_map(nx: int = 14, ny: int = 52, nu: int = 1, seed: int = 0) -> dict:
+def _default_map(nx: int = 14, ny: int = 52, nu: int = 1, seed: int = 0) -> dict:
     """A stable random discrete map of the given size (spectral radius 0.95)."""
     rng = np.random.default_rng(seed)
     A = rng.standard_normal((nx, nx))
@@ -67,7 +67,7 @@ def default_map(nx: int = 14, ny: int = 52, nu: int = 1, seed: int = 0) -> dict:
             "D": np.zeros((nu, ny)), "dt": 1 / 500}  # fmt: skip
 
 
-def c_step_ns(folder: Path, prefix: str, ctype: str, cc: str) -> float:
+def _c_step_ns(folder: Path, prefix: str, ctype: str, cc: str) -> float:
     """Nanoseconds per step of the compiled export (best of three runs)."""
     src = DRIVER.replace("PREFIX", prefix).replace("TYPE", ctype).replace("STEPS", str(STEPS))
     (folder / f"drive_{prefix}.c").write_text(src)
@@ -78,7 +78,7 @@ def c_step_ns(folder: Path, prefix: str, ctype: str, cc: str) -> float:
                      .stdout.split()[0]) for _ in range(3))  # fmt: skip
 
 
-def python_step_ns(m: DiscreteMap, steps: int = 20_000) -> float:
+def _python_step_ns(m: DiscreteMap, steps: int = 20_000) -> float:
     """Nanoseconds per step of the same map in numpy (best of three)."""
     y = np.full(m.B.shape[1], 0.01)
     best = np.inf
@@ -92,7 +92,7 @@ def python_step_ns(m: DiscreteMap, steps: int = 20_000) -> float:
     return best
 
 
-def main() -> None:
+def _main() -> None:
     """Run the benchmark and write its JSON."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--controller", help="a controller.npz (default: a map of the default size)")
@@ -106,13 +106,13 @@ def main() -> None:
             ctrl = {k: z[k] for k in z.files}
         source = Path(args.controller).name
     else:
-        ctrl, source = default_map(), "random stable map, 14 states, 52 pixels, 1 flap"
+        ctrl, source = _default_map(), "random stable map, 14 states, 52 pixels, 1 flap"
     m = DiscreteMap.of(ctrl)
     with threadpool_limits(1), tempfile.TemporaryDirectory() as tmp:
         export(m.__dict__ | {"feedback_sign": m.feedback_sign}, tmp)
-        double_ns = c_step_ns(Path(tmp), "wingrom_controller", "double", cc)
-        float_ns = c_step_ns(Path(tmp), "wingrom_controller_f", "float", cc)
-        py_ns = python_step_ns(m)
+        double_ns = _c_step_ns(Path(tmp), "wingrom_controller", "double", cc)
+        float_ns = _c_step_ns(Path(tmp), "wingrom_controller_f", "float", cc)
+        py_ns = _python_step_ns(m)
     period_ns = 1e9 / args.frame_rate
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True, cwd=Path(__file__).parent).stdout.strip()  # fmt: skip
@@ -147,4 +147,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    _main()
