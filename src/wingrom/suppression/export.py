@@ -17,14 +17,27 @@ increment form (``xc+ = xc + (T - I) xc + B' y``, ``u = C' xc``; the same input-
 the saved realisation): coefficients of a slow pole ``a`` near 1 would otherwise change the
 low-frequency gain by ``eps / (1 - a)``, and an ill-conditioned saved realisation loses
 digits in its own arithmetic (on the wing's controllers, up to 7e-12 over 10,000 frames in
-double where this form, transformed in extended precision, stays within 3e-13). A
+double where this form, transformed in extended precision, stays within 3e-13). The float
+variant uses float operations only but holds the state and the coefficients as pairs of
+floats ``hi + lo`` (double-float arithmetic by error-free transformations, about 44
+significant bits): plain float arithmetic reaches 3e-4 of the output of the wing's lightly
+damped controllers over 10,000 frames, the pairs keep it at the final rounding of ``u``
+(below 5e-8). It needs a compiler that neither reassociates nor contracts float
+expressions (no ``-ffast-math``; its header says so). A
 measurement the camera lost must be replaced by the caller (for example by the prediction
 ``H xc``); the Python controller's re-solved gains for subsets of markers are not part of
 the exported map.
 
 References
 ----------
-ISO/IEC 9899:1999 (C99), Sec. 5.2.4.2.2 (``DBL_DECIMAL_DIG`` = 17, ``FLT_DECIMAL_DIG`` = 9).
+ISO/IEC 9899:1999 (C99), Sec. 5.2.4.2.2 (``DBL_DECIMAL_DIG`` = 17, ``FLT_DECIMAL_DIG`` = 9,
+``FLT_EVAL_METHOD``).
+
+T. J. Dekker, "A floating-point technique for extending the available precision",
+Numer. Math. 18 (1971) 224-242 (the split and the exact product).
+
+T. Ogita, S. M. Rump, S. Oishi, "Accurate sum and dot product", SIAM J. Sci. Comput. 26
+(2005) 1955-1988 (TwoSum and the compensated dot product Dot2).
 """
 
 from __future__ import annotations
@@ -270,11 +283,184 @@ def _realisation(m: DiscreteMap, dtype: type) -> tuple[np.ndarray, np.ndarray, n
     C = (m.C * s[None, :]).astype(ld) @ Zl
     A = T - np.eye(n, dtype=ld)
     basis = "real Schur basis of the balanced A, x = Z' S^-1 x_saved"
+    if dtype is np.longdouble:
+        return A, B, C, basis
     return A.astype(dtype), B.astype(dtype), C.astype(dtype), basis
+
+
+def _float_pair(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(h1, h2, lo)`` in float32: ``hi = h1 + h2`` (Veltkamp's split) and ``hi + lo = M``.
+
+    ``hi + lo`` equals ``M`` to about ``2^-48`` relative; ``h1`` and ``h2`` have 12
+    significant bits each, the split the C code's products would otherwise compute for
+    every coefficient in every frame (the same float operations as its ``split``).
+    """
+    hi = M.astype(np.float32)
+    lo = (M - hi.astype(M.dtype)).astype(np.float32)
+    c = np.float32(4097.0) * hi
+    h1 = c - (c - hi)
+    return h1, hi - h1, lo
+
+
+_FLOAT_KERNELS = """
+/* Error-free transformations (Knuth's TwoSum, Veltkamp's split, Dekker's product): each
+ * gives a float result and its exact rounding error, so a pair hi + lo carries about 48
+ * significant bits in float arithmetic alone. A coefficient is stored as its split hi
+ * (a1 + a2, 12 bits each) and lo; an operand b as its split (b1 + b2) and lo. */
+static void two_sum(float a, float b, float *s, float *e)
+{
+    float t = a + b;
+    float v = t - a;
+    *e = (a - (t - v)) + (b - v);
+    *s = t;
+}
+
+static void split(float a, float *h, float *l)
+{
+    float c = 4097.0f * a; /* 2^12 + 1 */
+    float t = c - (c - a);
+    *h = t;
+    *l = a - t;
+}
+
+/* (sh + sl) += (a1 + a2 + al) (b1 + b2 + bl), compensated dot product (Dot2): sh takes
+ * the rounded sum, sl every rounding error; renormalise once at the end with two_sum. */
+static void mac(float *sh, float *sl, float a1, float a2, float al,
+                float b1, float b2, float bl)
+{
+    float a = a1 + a2, b = b1 + b2; /* exact */
+    float p = a * b;
+    float e = ((a1 * b1 - p) + a1 * b2 + a2 * b1) + a2 * b2; /* p + e = a b exactly */
+    float t;
+    e += a * bl + al * b;
+    two_sum(*sh, p, sh, &t);
+    *sl += t + e;
+}
+"""
+
+
+def _c_sources_float(m: DiscreteMap, prefix: str) -> tuple[str, str]:
+    """Float C in double-float arithmetic: state and coefficients as pairs ``hi + lo``.
+
+    Single-precision coefficients alone move the wing's controllers by up to 6.5e-6 of
+    their output, and single-precision state arithmetic in their lightly damped recursion
+    (poles of modulus about 0.995) by up to 3e-4 over 10,000 frames; pairs of floats
+    (error-free transformations) keep both near ``2^-44`` while using float operations
+    only.
+    """
+    A, B, C, basis = _realisation(m, np.longdouble)
+    pairs = {"A": _float_pair(A), "B": _float_pair(B), "C": _float_pair(C)}
+    pairs["D"] = _float_pair(m.D.astype(np.longdouble))
+    nx, ny, nu = m.shape
+    guard = prefix.upper() + "_H"
+    names_in = "\n".join(f" *   y[{i}] {s}" for i, s in enumerate(m.input_names))
+    names_out = "\n".join(f" *   u[{i}] {s}" for i, s in enumerate(m.output_names))
+    header = f"""/* {prefix}.h: discrete controller, float arithmetic, generated by wingrom.
+ *
+ * Each frame: {prefix}_step(y, u) writes the command u of this frame from the
+ * measurement y, then updates the state:
+ *   u = ({m.feedback_sign:+d}) * (C x + D y);   x = x + (A x + B y).
+ * Call {prefix}_reset() once before the first frame (x = 0).
+ * Sample period {m.dt!r} s. Every entry of y must be present (no NaN).
+ * Realisation: {basis}, increment form x = x + (A x + B y) with A = A_basis - I
+ * (the same input-output map as the saved controller).
+ *
+ * Arithmetic: float operations only, the state and every coefficient held as a pair of
+ * floats hi + lo (double-float, error-free transformations of Knuth and Dekker), about
+ * 44 significant bits; u is rounded to float once. The compiler must evaluate float
+ * expressions in float (FLT_EVAL_METHOD == 0, checked) and must not reassociate or
+ * contract them: no -ffast-math, no -funsafe-math-optimizations, -ffp-contract=off.
+ *
+ * Measurements:
+{names_in}
+ * Commands:
+{names_out}
+ */
+#ifndef {guard}
+#define {guard}
+
+#define WINGROM_NX {nx}
+#define WINGROM_NY {ny}
+#define WINGROM_NU {nu}
+
+void {prefix}_reset(void);
+void {prefix}_step(const float y[WINGROM_NY], float u[WINGROM_NU]);
+
+#endif
+"""
+    arrays = "".join(
+        _c_array(f"{key}_{part}", X, "float", 8, "f")
+        for key, split in pairs.items()
+        for part, X in zip(("h1", "h2", "lo"), split, strict=True)
+    )
+    sign = "" if m.feedback_sign > 0 else "-"
+    source = f"""/* {prefix}.c: generated by wingrom; see {prefix}.h. C99, no allocation. */
+#include <float.h>
+#include "{prefix}.h"
+
+#if !defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD != 0
+#error "{prefix}.c needs float expressions evaluated in float (FLT_EVAL_METHOD == 0)"
+#endif
+
+{arrays}
+static float x_hi[WINGROM_NX], x_lo[WINGROM_NX];
+{_FLOAT_KERNELS}
+void {prefix}_reset(void)
+{{
+    int i;
+    for (i = 0; i < WINGROM_NX; ++i) {{
+        x_hi[i] = 0;
+        x_lo[i] = 0;
+    }}
+}}
+
+void {prefix}_step(const float y[WINGROM_NY], float u[WINGROM_NU])
+{{
+    float xn_hi[WINGROM_NX], xn_lo[WINGROM_NX];
+    float x1[WINGROM_NX], x2[WINGROM_NX], y1[WINGROM_NY], y2[WINGROM_NY];
+    float sh, sl;
+    int i, j;
+    for (j = 0; j < WINGROM_NX; ++j) {{
+        split(x_hi[j], &x1[j], &x2[j]);
+    }}
+    for (j = 0; j < WINGROM_NY; ++j) {{
+        split(y[j], &y1[j], &y2[j]);
+    }}
+    for (i = 0; i < WINGROM_NU; ++i) {{
+        sh = 0;
+        sl = 0;
+        for (j = 0; j < WINGROM_NX; ++j) {{
+            mac(&sh, &sl, C_h1[i][j], C_h2[i][j], C_lo[i][j], x1[j], x2[j], x_lo[j]);
+        }}
+        for (j = 0; j < WINGROM_NY; ++j) {{
+            mac(&sh, &sl, D_h1[i][j], D_h2[i][j], D_lo[i][j], y1[j], y2[j], 0.0f);
+        }}
+        u[i] = {sign}(sh + sl);
+    }}
+    for (i = 0; i < WINGROM_NX; ++i) {{
+        sh = x_hi[i];
+        sl = x_lo[i];
+        for (j = 0; j < WINGROM_NX; ++j) {{
+            mac(&sh, &sl, A_h1[i][j], A_h2[i][j], A_lo[i][j], x1[j], x2[j], x_lo[j]);
+        }}
+        for (j = 0; j < WINGROM_NY; ++j) {{
+            mac(&sh, &sl, B_h1[i][j], B_h2[i][j], B_lo[i][j], y1[j], y2[j], 0.0f);
+        }}
+        two_sum(sh, sl, &xn_hi[i], &xn_lo[i]);
+    }}
+    for (i = 0; i < WINGROM_NX; ++i) {{
+        x_hi[i] = xn_hi[i];
+        x_lo[i] = xn_lo[i];
+    }}
+}}
+"""
+    return header, source
 
 
 def _c_sources(m: DiscreteMap, ctype: str, prefix: str) -> tuple[str, str]:
     float32 = ctype == "float"
+    if float32:
+        return _c_sources_float(m, prefix)
     digits, suffix = (8, "f") if float32 else (16, "")  # %.{d}e gives d+1 significant digits
     A, B, C, basis = _realisation(m, np.float32 if float32 else np.float64)
     D = m.D.astype(np.float32) if float32 else m.D
