@@ -9,12 +9,13 @@ board images) is rendered once; then, in the same process and one thread (BLAS a
   floor for a compressed file);
 * ``campaign`` - ``wingrom campaign`` on the runs (scheduler ``none``): decode, track,
   identify (SSI and two-step), then the three flutter predictions; each video is decoded
-  in a reader thread beside the tracking (:func:`wingrom.vision.video.read_ahead`), so
-  the campaign may use a second core while it decodes (``decode_thread`` in the JSON);
-  ``*_cpu_seconds`` are the process's CPU time, both threads counted;
+  by a child process into shared memory beside the tracking
+  (:func:`wingrom.vision.video.decode_ahead`), so the campaign may use a second core while
+  it decodes (``decode_process`` in the JSON); ``*_cpu_seconds`` are this process's CPU
+  time (the decoding child's is not counted);
 * ``track_identify`` - the tracking (no decoding) plus identification time per run, from
   the campaign's own timings: ``track_identify_fps`` from the CPU time of the thread that
-  tracks and identifies (one core's work, unaffected by the reader thread and other
+  tracks and identifies (one core's work, unaffected by the decoding child and other
   processes), ``track_identify_fps_wall`` from the elapsed time.
 
 Writes benchmarks/results/campaign.json.
@@ -94,7 +95,7 @@ def _main() -> None:
         "campaign_seconds": t_campaign,
         "campaign_fps": frames / t_campaign,
         "campaign_over_decode": t_campaign / t_decode,
-        "decode_thread": True,
+        "decode_process": True,
         "decode_cpu_seconds": c_decode,
         "campaign_cpu_seconds": c_campaign,
         "load_average": os.getloadavg()[0],

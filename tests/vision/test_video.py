@@ -378,3 +378,42 @@ def test_read_ahead_raises_the_readers_error_after_the_frames_before_it(clip):
     assert len(got) == 2
     with pytest.raises(WingromError, match="chunk"):
         read_ahead(iter(frames), chunk=0)
+
+
+def test_decode_ahead_gives_the_decoded_frames_from_a_child_process(tmp_path, clip):
+    import multiprocessing as mp
+
+    from wingrom.vision import decode_ahead
+
+    frames, _ = clip
+    path = tmp_path / "v.avi"
+    w = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 50.0, frames.shape[:0:-1])
+    for f in np.concatenate([frames] * 3):
+        w.write(cv2.cvtColor(f, cv2.COLOR_GRAY2BGR))
+    w.release()
+    direct = list(open_frames(path))
+    for slots in (2, 5, 64):  # a ring smaller and larger than the video
+        ahead = list(decode_ahead(open_frames(path), slots=slots))
+        assert len(ahead) == len(direct) == 18
+        assert all(np.array_equal(a, b) for a, b in zip(ahead, direct, strict=True))
+    # stopping early ends the child
+    it = decode_ahead(open_frames(path), slots=2)
+    assert np.array_equal(next(it), direct[0])
+    it.close()
+    assert not [p for p in mp.active_children() if p.name == "wingrom-decode"]
+    with pytest.raises(WingromError, match="slots"):
+        decode_ahead(open_frames(path), slots=1)
+
+
+def test_decode_ahead_raises_a_decoding_error_after_the_frames_before_it(tmp_path):
+    from wingrom.vision import decode_ahead
+
+    for k in range(3):
+        cv2.imwrite(str(tmp_path / f"f{k}.png"), np.full((4, 6), 40 * k, np.uint8))
+    src = open_frames(tmp_path)
+    cv2.imwrite(str(tmp_path / "f2.png"), np.zeros((5, 6), np.uint8))  # changed after opening
+    got = []
+    with pytest.raises(FileFormatError):
+        for f in decode_ahead(src, slots=2):
+            got.append(f)
+    assert len(got) == 2

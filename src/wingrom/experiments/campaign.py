@@ -1,8 +1,8 @@
 """``wingrom campaign``: runs at rising airspeed -> identified modes -> predicted flutter speed.
 
 Each run of ``runs.csv`` (``run,airspeed,rho,video,init``; paths relative to the file) is
-one task on the executor (:mod:`wingrom.study.executor`): decode its video in a reader
-thread (:func:`wingrom.vision.video.read_ahead`) while the frames are tracked
+one task on the executor (:mod:`wingrom.study.executor`): decode its video in a child
+process (:func:`wingrom.vision.video.decode_ahead`) while the frames are tracked
 (:func:`wingrom.vision.track`), then identify its modes
 (:func:`wingrom.experiments.identify.identify_tracks`). Finished runs are kept in the
 ledger of the output folder, so an interrupted campaign resumed with ``--resume`` does
@@ -274,9 +274,9 @@ def run_point(
 
     from ..vision import (
         RandomWalkPredictor,
+        decode_ahead,
         make_tracker,
         open_frames,
-        read_ahead,
         read_init,
         track,
     )
@@ -312,7 +312,7 @@ def run_point(
     else:
         pred = RandomWalkPredictor(init)
     t0 = time.perf_counter()
-    res = track(read_ahead(src), make_tracker("centroid"), pred, init)
+    res = track(decode_ahead(src), make_tracker("centroid"), pred, init)
     t_track = time.perf_counter() - t0
     status = np.array(["ok", "gated", "lost"])[res.status]
     tracks = Tracks(names, res.ok_positions(), status)

@@ -48,6 +48,7 @@ from .trackers import (
 )
 from .video import (
     FrameSource,
+    decode_ahead,
     open_frames,
     read_ahead,
     read_init,
@@ -75,6 +76,7 @@ __all__ = [
     "TrackResult",
     "Tracker",
     "TrackerSpec",
+    "decode_ahead",
     "detect_markers",
     "gate_threshold",
     "make_tracker",

@@ -433,6 +433,126 @@ def _read_ahead(it: Iterator[np.ndarray], chunk: int, depth: int) -> Iterator[np
         th.join()
 
 
+def decode_ahead(frames: FrameSource, *, slots: int = 64) -> Iterator[np.ndarray]:
+    """The frames of ``frames``, decoded by a child process into shared memory.
+
+    A reader thread (:func:`read_ahead`) overlaps decoding with the consumer only while
+    the consumer leaves the GIL free: OpenCV's ``VideoCapture.read`` has to take it back
+    after every frame, and a consumer that runs Python (a tracker) keeps it for up to a
+    switch interval each time. Measured on 2000 Motion-JPEG frames at 640 x 480: 2.8 s
+    decoded alone in a thread, 4.4 s beside a busy Python thread. A forked child that
+    decodes into a ring of ``slots`` shared-memory frames does not share the GIL, so
+    decoding runs on the other core; the consumer pays one copy per frame. Where a child
+    cannot be forked (no ``fork`` start method, or inside a daemonic worker such as a
+    Dask worker process), the reader thread is used instead. An error while decoding is
+    raised here as :class:`~wingrom.errors.FileFormatError` after the frames decoded
+    before it; stopping early (``close``, ``break``) ends the child.
+
+    Parameters
+    ----------
+    frames : FrameSource
+        From :func:`open_frames` (its ``shape`` fixes the frame size).
+    slots : int
+        Frames in the shared ring, at least 2 (memory: ``slots`` frames).
+
+    Returns
+    -------
+    iterator of ndarray
+        The grey frames in order, each a private copy.
+
+    Raises
+    ------
+    WingromError
+        For ``slots`` below 2.
+
+    Examples
+    --------
+    >>> import tempfile, numpy as np
+    >>> from pathlib import Path
+    >>> d = Path(tempfile.mkdtemp())
+    >>> for k in range(3):
+    ...     _ = cv2.imwrite(str(d / f"f{k}.png"), np.full((4, 6), 40 * k, np.uint8))
+    >>> [int(f[0, 0]) for f in decode_ahead(open_frames(d), slots=2)]
+    [0, 40, 80]
+    """
+    slots = integer(slots, "slots", low=2)
+    return _decode_ahead(frames, slots)
+
+
+def _decode_child(frames: FrameSource, shm_name: str, slots: int, free: Any, ready: Any) -> None:
+    """Child of :func:`decode_ahead`: decode into the ring, announce each slot."""
+    ring = None
+    import signal
+    from multiprocessing import shared_memory
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent stops the child
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler
+    cv2.setNumThreads(1)
+    shm = shared_memory.SharedMemory(name=shm_name)
+    try:
+        ring = np.ndarray((slots, *frames.shape), np.uint8, buffer=shm.buf)
+        for f in frames:
+            k = free.get()
+            if k is None:
+                return
+            ring[k] = f
+            ready.put(k)
+        ready.put(None)
+    except Exception as exc:  # handed to the parent, raised there
+        ready.put(("error", str(exc)))
+    finally:
+        ring = None  # the view must go before the mapping closes
+        shm.close()
+
+
+def _decode_ahead(frames: FrameSource, slots: int) -> Iterator[np.ndarray]:
+    import multiprocessing as mp
+    from multiprocessing import shared_memory
+
+    if "fork" not in mp.get_all_start_methods() or mp.current_process().daemon:
+        yield from read_ahead(frames)
+        return
+    ctx = mp.get_context("fork")
+    shm = shared_memory.SharedMemory(create=True, size=slots * int(np.prod(frames.shape)))
+    free, ready = ctx.SimpleQueue(), ctx.Queue()
+    for k in range(slots):
+        free.put(k)
+    child = ctx.Process(
+        target=_decode_child,
+        args=(frames, shm.name, slots, free, ready),
+        name="wingrom-decode",
+        daemon=True,
+    )
+    child.start()
+    ring = np.ndarray((slots, *frames.shape), np.uint8, buffer=shm.buf)
+    try:
+        while True:
+            try:
+                k = ready.get(timeout=1.0)
+            except queue.Empty:
+                if child.is_alive():
+                    continue
+                raise FileFormatError(
+                    f"--video: {str(frames.path)!r}: the decoding process ended early "
+                    f"(exit code {child.exitcode})"
+                ) from None
+            if k is None:
+                return
+            if isinstance(k, tuple):
+                raise FileFormatError(k[1])
+            f = ring[k].copy()
+            free.put(k)
+            yield f
+    finally:
+        ring = None  # the view must go before the mapping closes
+        child.join(0.5)  # a child that sent its last frame is exiting
+        if child.is_alive():
+            child.terminate()
+        child.join(5)
+        shm.close()
+        shm.unlink()
+
+
 def read_init(
     path: str | Path, shape: tuple[int, int] | None = None
 ) -> tuple[list[str], np.ndarray]:
