@@ -158,6 +158,20 @@ def test_cs25_gusts_follow_the_rule_and_report_the_hinge_moment(run):
     assert abs(c["fraction_held"] - held) < 1e-12
     assert c["within_limits"] == (held >= 1)
     assert c["peak_hinge_moment"] == max(x["max_hinge_moment"] for x in c["cases"])
+    # superposition: the same noise sequence alone plus the noiseless gust bound each peak
+    noise = {n["factor"]: n for n in c["noise_only"]}
+    assert set(noise) == {x["factor"] for x in c["cases"]}
+    for x in c["cases"]:
+        n = noise[x["factor"]]
+        for peak in ("deflection", "rate"):
+            alone = x[f"max_{peak}_without_noise"]
+            assert 0 < alone and x[f"max_{peak}"] <= alone + n[f"max_{peak}"] + 1e-9
+            assert x[f"max_{peak}"] >= alone - n[f"max_{peak}"] - 1e-9
+    held = min(
+        lim["max_deflection"] / max(x["max_deflection_without_noise"] for x in c["cases"]),
+        lim["max_rate"] / max(x["max_rate_without_noise"] for x in c["cases"]),
+    )
+    assert abs(c["fraction_held_without_noise"] - held) < 1e-12
 
 
 def test_bad_vision_keys_are_named(tmp_path):

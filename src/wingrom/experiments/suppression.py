@@ -150,14 +150,32 @@ def _cs25_gusts(
     act = plants.wing.flaps[0].actuator
     names = ["flap_deflection", "flap_rate", "flap_hinge_moment", "root_bending"]
     cases = []
+    noise_only = []
     for f in CS25_FACTORS:
         V = round(f * vf, 6)
         k = scheduled(V)
+        runs = []
         for H_full in CS25_GRADIENTS:
             H = cfg.gust_scale * H_full
             U = gust.design_gust_velocity(H_full) * V / cfg.gust_reference_speed
             _, w = gust.one_minus_cosine(V, H, 2 * H / V + 1.0, cfg.frame_rate, U_ds=U, start=0.05)
-            r = gust_response(plants(V), k, w[:, 0], names, noise_px=cfg.noise_px)
+            runs.append((H_full, H, U, w[:, 0]))
+        # the pixel noise alone, same seed, as long as the longest gust run: its noise
+        # sequence is the prefix of each gust run's, so (the loop being linear) each peak
+        # with noise is at most the noiseless gust's peak plus this one
+        n_frames = max(w.size for *_, w in runs)
+        r0 = gust_response(plants(V), k, np.zeros(n_frames), names, noise_px=cfg.noise_px)
+        noise_only.append(
+            dict(
+                factor=f,
+                V=V,
+                max_deflection=float(np.max(np.abs(r0["flap_deflection"]))),
+                max_rate=float(np.max(np.abs(r0["flap_rate"]))),
+            )
+        )
+        for H_full, H, U, w in runs:
+            r = gust_response(plants(V), k, w, names, noise_px=cfg.noise_px)
+            q = gust_response(plants(V), k, w, names[:2], noise_px=0.0)
             cases.append(
                 dict(
                     factor=f,
@@ -168,6 +186,8 @@ def _cs25_gusts(
                     max_deflection=float(np.max(np.abs(r["flap_deflection"]))),
                     max_rate=float(np.max(np.abs(r["flap_rate"]))),
                     max_hinge_moment=float(np.max(np.abs(r["flap_hinge_moment"]))),
+                    max_deflection_without_noise=float(np.max(np.abs(q["flap_deflection"]))),
+                    max_rate_without_noise=float(np.max(np.abs(q["flap_rate"]))),
                     # the fastest change of the angle of attack the gust itself imposes,
                     # pi U_ds / (2 H): a flap cancelling it at the flapped strips moves
                     # c_l_alpha / c_l_beta times faster
@@ -176,9 +196,14 @@ def _cs25_gusts(
             )
     peak_d = max(c["max_deflection"] for c in cases)
     peak_r = max(c["max_rate"] for c in cases)
-    # the loop is linear in the gust (the pixel noise aside): the fraction of these gusts
-    # whose peaks stay within both limits
+    # the fraction of these gusts whose peaks stay within both limits, the noise scaled
+    # with them (the loop is linear in gust and noise together)
     held = min(act.max_deflection / peak_d, act.max_rate / peak_r)
+    # without the noise the peaks are exactly linear in the gust amplitude
+    held_gust = min(
+        act.max_deflection / max(c["max_deflection_without_noise"] for c in cases),
+        act.max_rate / max(c["max_rate_without_noise"] for c in cases),
+    )
     return dict(
         rule="CS-25.341(a): U_ds = U_ref (H/106.68 m)^(1/6), U_ref 17.07 m/s EAS at sea level",
         scaling=(
@@ -194,6 +219,8 @@ def _cs25_gusts(
         limits=dict(max_deflection=act.max_deflection, max_rate=act.max_rate),
         within_limits=bool(peak_d <= act.max_deflection and peak_r <= act.max_rate),
         fraction_held=float(held),
+        fraction_held_without_noise=float(held_gust),
+        noise_only=noise_only,
     )
 
 
