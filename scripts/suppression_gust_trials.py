@@ -9,7 +9,8 @@ without it, and the noise alone (no gust). Designs:
   Dryden gust at 0.8 x) for several flap and root-bending weights;
 * the flutter LQG/LTR of the interpolated schedule's basis at 1.1 and 1.2 x: the retained
   weights with and without the lead, the LQR flap weight raised towards the minimum-energy
-  limit, a slower Kalman predictor, first-order roll-offs on the command.
+  limit, a slower Kalman predictor, first-order roll-offs on the command, the flap rate
+  weighted in the LQR.
 
 Run: .venv/bin/python scripts/suppression_gust_trials.py [--factors 0.8 1.1 1.2]
 """
@@ -41,6 +42,8 @@ FLUTTER = (
     ("design noise 1 px", dict(noise=1.0, filt=None)),
     ("roll-off z / (z - 0.3)", dict(filt=(1.0, 0.0, 0.3))),
     ("lead + roll-off: lead gain, zero, pole -0.3", dict(pole=-0.3)),
+    ("flap rate weight 1e3", dict(rate=1e3, filt=None)),
+    ("flap rate weight 1e4", dict(rate=1e4, filt=None)),
 )
 
 
@@ -113,12 +116,16 @@ def _main() -> None:
         i = list(cfg.schedule_factors).index(f)
         W, T = common_basis(S._pixels(plants(cfg.schedule_reference * vf)), cfg.schedule_order,
                             cfg.band_rad())  # fmt: skip
-        rom = project(S._pixels(plants(V)), W, T)
+        g = plants(V)
+        npx = g.meta["n_pixels"]
+        # the flap rate as a performance output after the pixels, in the same basis
+        rom = project(g.select(outputs=[*g.output_names[:npx], "flap_rate"]), W, T)
         base = dict(
             recovery=cfg.schedule_recovery[i],
             effort=cfg.schedule_effort_weight[i],
             noise=cfg.noise_px,
             filt=(cfg.schedule_lead_gain[i], cfg.schedule_lead_zero[i], cfg.schedule_lead_pole[i]),
+            rate=0.0,
         )
         for name, change in FLUTTER:
             p = dict(base, **{k: v for k, v in (change or {}).items() if k != "pole"})
@@ -127,7 +134,8 @@ def _main() -> None:
                     continue  # no lead at this speed
                 p["filt"] = (*base["filt"][:2], change["pole"])
             k = lqg(rom, dt, effort_weight=p["effort"], noise_px=p["noise"],
-                    recovery=p["recovery"], max_order=plants(V).n)  # fmt: skip
+                    recovery=p["recovery"], max_order=g.n, n_measured=npx,
+                    performance_weight=p["rate"])  # fmt: skip
             if p["filt"] is not None and p["filt"] != (1.0, 0.0, 0.0):
                 k = lead(k, *p["filt"])
             _row(cfg, plants, V, k, f"flutter LQG/LTR, {name}", act, vf)
