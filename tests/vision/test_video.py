@@ -417,3 +417,39 @@ def test_decode_ahead_raises_a_decoding_error_after_the_frames_before_it(tmp_pat
         for f in decode_ahead(src, slots=2):
             got.append(f)
     assert len(got) == 2
+
+
+def test_decode_ahead_child_ends_when_its_parent_is_killed(tmp_path, clip):
+    import os
+    import signal
+    import subprocess
+    import time
+
+    frames, _ = clip
+    path = tmp_path / "v.avi"
+    w = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 50.0, frames.shape[:0:-1])
+    for f in np.concatenate([frames] * 20):
+        w.write(cv2.cvtColor(f, cv2.COLOR_GRAY2BGR))
+    w.release()
+    # the parent takes one frame of a ring of 2, so the child waits for a free slot
+    code = (
+        "import multiprocessing as mp, sys, time\n"
+        "from wingrom.vision import decode_ahead, open_frames\n"
+        f"it = decode_ahead(open_frames({str(path)!r}), slots=2)\n"
+        "next(it)\n"
+        "print([p.pid for p in mp.active_children()][0], flush=True)\n"
+        "time.sleep(60)\n"
+    )
+    parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    child = int(parent.stdout.readline())
+    os.kill(parent.pid, signal.SIGKILL)
+    parent.wait()
+    for _ in range(50):  # the child checks its parent every 0.5 s
+        try:
+            os.kill(child, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.1)
+    else:
+        os.kill(child, signal.SIGKILL)
+        raise AssertionError("the decoding child outlived its killed parent")

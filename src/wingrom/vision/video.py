@@ -439,8 +439,7 @@ def decode_ahead(frames: FrameSource, *, slots: int = 64) -> Iterator[np.ndarray
     A reader thread (:func:`read_ahead`) overlaps decoding with the consumer only while
     the consumer leaves the GIL free: OpenCV's ``VideoCapture.read`` has to take it back
     after every frame, and a consumer that runs Python (a tracker) keeps it for up to a
-    switch interval each time. Measured on 2000 Motion-JPEG frames at 640 x 480: 2.8 s
-    decoded alone in a thread, 4.4 s beside a busy Python thread. A forked child that
+    switch interval each time (docs/experiment.md, the campaign's speed). A forked child that
     decodes into a ring of ``slots`` shared-memory frames does not share the GIL, so
     decoding runs on the other core; the consumer pays one copy per frame. Where a child
     cannot be forked (no ``fork`` start method, or inside a daemonic worker such as a
@@ -479,30 +478,34 @@ def decode_ahead(frames: FrameSource, *, slots: int = 64) -> Iterator[np.ndarray
     return _decode_ahead(frames, slots)
 
 
-def _decode_child(frames: FrameSource, shm_name: str, slots: int, free: Any, ready: Any) -> None:
-    """Child of :func:`decode_ahead`: decode into the ring, announce each slot."""
-    ring = None
+def _decode_child(
+    frames: FrameSource, ring: np.ndarray, parent: int, free: Any, ready: Any
+) -> None:
+    """Child of :func:`decode_ahead`: decode into the inherited ring, announce each slot.
+
+    The ring is the parent's shared mapping, inherited through ``fork``. The child ends by
+    itself when the parent is gone (``kill -9`` of the parent leaves no decoder behind).
+    """
     import signal
-    from multiprocessing import shared_memory
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent stops the child
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler
     cv2.setNumThreads(1)
-    shm = shared_memory.SharedMemory(name=shm_name)
     try:
-        ring = np.ndarray((slots, *frames.shape), np.uint8, buffer=shm.buf)
         for f in frames:
-            k = free.get()
-            if k is None:
-                return
+            while True:
+                try:
+                    k = free.get(timeout=0.5)
+                    break
+                except queue.Empty:
+                    if os.getppid() != parent:
+                        ready.cancel_join_thread()  # nobody reads them any more
+                        return
             ring[k] = f
             ready.put(k)
         ready.put(None)
     except Exception as exc:  # handed to the parent, raised there
         ready.put(("error", str(exc)))
-    finally:
-        ring = None  # the view must go before the mapping closes
-        shm.close()
 
 
 def _decode_ahead(frames: FrameSource, slots: int) -> Iterator[np.ndarray]:
@@ -514,17 +517,17 @@ def _decode_ahead(frames: FrameSource, slots: int) -> Iterator[np.ndarray]:
         return
     ctx = mp.get_context("fork")
     shm = shared_memory.SharedMemory(create=True, size=slots * int(np.prod(frames.shape)))
-    free, ready = ctx.SimpleQueue(), ctx.Queue()
+    ring = np.ndarray((slots, *frames.shape), np.uint8, buffer=shm.buf)
+    free, ready = ctx.Queue(), ctx.Queue()
     for k in range(slots):
         free.put(k)
     child = ctx.Process(
         target=_decode_child,
-        args=(frames, shm.name, slots, free, ready),
+        args=(frames, ring, os.getpid(), free, ready),
         name="wingrom-decode",
         daemon=True,
     )
     child.start()
-    ring = np.ndarray((slots, *frames.shape), np.uint8, buffer=shm.buf)
     try:
         while True:
             try:
