@@ -91,6 +91,18 @@ def test_one_minus_cosine_cs25():
         gust.one_minus_cosine(V, 200.0)
 
 
+def test_design_speed_factor_halves_the_reference_gust_at_the_dive_speed():
+    # CS-25.341(a)(5): U_ref at V_C, 0.5 U_ref at V_D; linear between, 1 below V_C
+    assert gust.design_speed_factor(100.0, 130.0, 162.5) == 1.0
+    assert gust.design_speed_factor(130.0, 130.0, 162.5) == 1.0
+    assert gust.design_speed_factor(162.5, 130.0, 162.5) == pytest.approx(0.5, abs=1e-15)
+    assert gust.design_speed_factor(146.25, 130.0, 162.5) == pytest.approx(0.75, abs=1e-15)
+    with pytest.raises(wr.WingromError, match=r"^V:"):
+        gust.design_speed_factor(170.0, 130.0, 162.5)
+    with pytest.raises(wr.WingromError, match=r"^V_C:"):
+        gust.design_speed_factor(100.0, 162.5, 130.0)
+
+
 def test_shaped_model_equals_the_series_connection():
     from wingrom import aero
 

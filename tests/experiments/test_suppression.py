@@ -147,12 +147,24 @@ def test_cs25_gusts_follow_the_rule_and_report_the_hinge_moment(run):
     c = s["cs25_gusts"]
     cfg = s["config"]
     assert {x["H_full"] for x in c["cases"]} == {9.144, 20.0, 40.0, 60.0, 80.0, 106.68}
+    vf = s["open_loop_flutter_speed"]
+    v_c, v_d = cfg["gust_cruise_factor"] * vf, cfg["gust_dive_factor"] * vf
+    assert {x["factor"] for x in c["cases"]} == set(cfg["gust_factors"])
     for x in c["cases"]:
         u_full = 56 * 0.3048 * (x["H_full"] / (350 * 0.3048)) ** (1 / 6)  # 56 ft/s EAS
-        assert abs(x["U_ds"] - u_full * x["V"] / cfg["gust_reference_speed"]) < 1e-9
+        # U_ref full up to V_C, half at V_D (CS-25.341(a)(5)), one velocity scale
+        f = 1.0 if x["V"] <= v_c else 1.0 - 0.5 * (x["V"] - v_c) / (v_d - v_c)
+        assert abs(x["U_ds"] - u_full * f * v_c / cfg["gust_reference_speed"]) < 1e-9
         assert abs(x["H"] - cfg["gust_scale"] * x["H_full"]) < 1e-12
         assert abs(x["gust_angle_rate"] - np.pi * x["U_ds"] / (2 * x["H"])) < 1e-9
         assert np.isfinite(x["max_hinge_moment"]) and x["max_hinge_moment"] > 0
+        # no controller beats the floor (the plant is unstable above V_f, none below)
+        assert x["max_deflection_without_noise"] >= x["floor_deflection"]
+        assert x["max_rate_without_noise"] >= x["floor_rate"]
+        if x["V"] > 1.001 * vf:
+            assert x["floor_rate"] > 0 and x["floor_deflection"] > 0
+        elif x["V"] < 0.999 * vf:
+            assert x["floor_rate"] == 0 and x["floor_deflection"] == 0
     lim = c["limits"]
     held = min(lim["max_deflection"] / c["peak_deflection"], lim["max_rate"] / c["peak_rate"])
     assert abs(c["fraction_held"] - held) < 1e-12

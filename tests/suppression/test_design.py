@@ -127,6 +127,9 @@ def test_lead_settings_are_checked(tmp_path):
          "schedule_lead_zero"),
         ("schedule_lead_pole = [0.0]", "schedule_lead_pole"),
         ("schedule_lead_gain = []", "schedule_lead_gain"),
+        ("gust_cruise_factor = 1.3", "gust_cruise_factor"),
+        ("gust_factors = [0.8, 1.3]", "gust_factors"),
+        ("gust_factors = []", "gust_factors"),
     ):  # fmt: skip
         f.write_text(f"[suppression]\n{text}\n")
         with pytest.raises(ConfigError, match=rf"\[suppression\] {key}:"):

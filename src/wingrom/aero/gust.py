@@ -14,7 +14,9 @@
   noise (the process-noise model of a Kalman filter under Dryden turbulence).
 * :func:`one_minus_cosine` - the discrete gust of CS-25.341(a):
   ``U = (U_ds / 2)(1 - cos(pi s / H))`` for ``0 <= s <= 2H`` with the design velocity
-  ``U_ds = U_ref F_g (H / 106.68 m)^(1/6)`` (:func:`design_gust_velocity`).
+  ``U_ds = U_ref F_g (H / 106.68 m)^(1/6)`` (:func:`design_gust_velocity`), ``U_ref``
+  halved from the design cruise speed to the design dive speed
+  (:func:`design_speed_factor`).
 
 Times are in seconds, lengths in metres, velocities in m/s. Every sampled signal is
 returned as ``(t, u)`` with ``u`` of shape ``(N, channels)``, ready for
@@ -392,6 +394,63 @@ def design_gust_velocity(H: float, altitude: float = 0.0, Fg: float = 1.0) -> fl
         raise WingromError(f"altitude: {h} m is above CS-25.341's 18288 m table")
     Uref = np.interp(h, [0.0, 15000 * FT, 60000 * FT], [56 * FT, 44 * FT, 20.86 * FT])
     return float(Uref * Fg * (H / (350 * FT)) ** (1 / 6))
+
+
+def design_speed_factor(V: float, V_C: float, V_D: float) -> float:
+    """Factor on CS-25.341(a)(5)'s reference gust velocity at airspeed ``V``.
+
+    The rule gives ``U_ref`` at the design cruise speed ``V_C`` and half of it at the
+    design dive speed ``V_D``; at and below ``V_C`` the factor is 1 and between the two
+    speeds it is interpolated linearly (the interpolation CS-25 Appendix G states for
+    continuous turbulence; the discrete-gust rule itself names only the two end values).
+
+    Parameters
+    ----------
+    V : float
+        Airspeed (any unit, the same as ``V_C`` and ``V_D``).
+    V_C : float
+        Design cruise speed.
+    V_D : float
+        Design dive speed, above ``V_C`` (CS-25.335(b): ``V_C <= 0.8 V_D`` unless an
+        upset analysis shows a smaller margin).
+
+    Returns
+    -------
+    float
+        1 for ``V <= V_C``, 0.5 at ``V_D``.
+
+    Raises
+    ------
+    WingromError
+        For a non-positive speed, ``V_C >= V_D`` or ``V`` above ``V_D`` (the rule
+        defines no gust there).
+
+    References
+    ----------
+    EASA CS-25 Amendment 27, CS 25.341(a)(5) and CS 25.335(b); 14 CFR Part 25
+    Appendix G (b)(3).
+
+    Examples
+    --------
+    A gust met halfway between the cruise and the dive speed is three quarters of the
+    cruise-speed gust:
+
+    >>> design_speed_factor(0.9, 0.8, 1.0), design_speed_factor(0.5, 0.8, 1.0)
+    (0.75, 1.0)
+    """
+    V = positive_float(V, "V")
+    V_C = positive_float(V_C, "V_C")
+    V_D = positive_float(V_D, "V_D")
+    if not V_C < V_D:
+        raise WingromError(
+            f"V_C: the design cruise speed {V_C:g} must lie below the dive speed V_D {V_D:g}"
+        )
+    if V > V_D * (1 + 1e-12):
+        raise WingromError(
+            f"V: {V:g} is above the design dive speed V_D = {V_D:g}, where CS-25.341 "
+            "defines no gust; raise V_D or analyse lower speeds"
+        )
+    return float(np.interp(V, [V_C, V_D], [1.0, 0.5]))
 
 
 def one_minus_cosine(

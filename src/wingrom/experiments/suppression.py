@@ -26,6 +26,7 @@ from ..study.config import StudyConfig, SuppressionConfig
 from ..suppression.analysis import (
     Margins,
     closed_loop,
+    effort_floor,
     gust_response,
     instability_speed,
     margins,
@@ -38,8 +39,7 @@ from ..suppression.schedule import InterpolatedSchedule, interpolated_schedule
 
 #: Airspeeds / open-loop flutter speed of the margins table (``envelope`` in the json).
 ENVELOPE = (0.5, 0.8, 1.0, 1.1, 1.2)
-#: Airspeeds / flutter speed and full-scale gradient distances (m) of the CS-25 1-cos gusts.
-CS25_FACTORS = (0.8, 1.0, 1.1, 1.2)
+#: Full-scale gradient distances (m) of the CS-25 1-cos gusts (the rule's 30-350 ft).
 CS25_GRADIENTS = (9.144, 20.0, 40.0, 60.0, 80.0, 106.68)
 
 
@@ -151,13 +151,12 @@ def _cs25_gusts(
     names = ["flap_deflection", "flap_rate", "flap_hinge_moment", "root_bending"]
     cases = []
     noise_only = []
-    for f in CS25_FACTORS:
+    for f in cfg.gust_factors:
         V = round(f * vf, 6)
         k = scheduled(V)
         runs = []
         for H_full in CS25_GRADIENTS:
-            H = cfg.gust_scale * H_full
-            U = gust.design_gust_velocity(H_full) * V / cfg.gust_reference_speed
+            H, U = cfg.cs25_gust(H_full, V, vf)
             _, w = gust.one_minus_cosine(V, H, 2 * H / V + 1.0, cfg.frame_rate, U_ds=U, start=0.05)
             runs.append((H_full, H, U, w[:, 0]))
         # the pixel noise alone, same seed, as long as the longest gust run: its noise
@@ -176,6 +175,7 @@ def _cs25_gusts(
         for H_full, H, U, w in runs:
             r = gust_response(plants(V), k, w, names, noise_px=cfg.noise_px)
             q = gust_response(plants(V), k, w, names[:2], noise_px=0.0)
+            floor = effort_floor(plants(V), w, 1.0 / cfg.frame_rate, names[:2])
             cases.append(
                 dict(
                     factor=f,
@@ -188,6 +188,9 @@ def _cs25_gusts(
                     max_hinge_moment=float(np.max(np.abs(r["flap_hinge_moment"]))),
                     max_deflection_without_noise=float(np.max(np.abs(q["flap_deflection"]))),
                     max_rate_without_noise=float(np.max(np.abs(q["flap_rate"]))),
+                    # what any stabilising controller needs (0 for a stable plant)
+                    floor_deflection=floor["flap_deflection"],
+                    floor_rate=floor["flap_rate"],
                     # the fastest change of the angle of attack the gust itself imposes,
                     # pi U_ds / (2 H): a flap cancelling it at the flapped strips moves
                     # c_l_alpha / c_l_beta times faster
@@ -195,6 +198,8 @@ def _cs25_gusts(
                 )
             )
     peak_d = max(c["max_deflection"] for c in cases)
+    floor_d = max(c["floor_deflection"] for c in cases)
+    floor_r = max(c["floor_rate"] for c in cases)
     peak_r = max(c["max_rate"] for c in cases)
     # the fraction of these gusts whose peaks stay within both limits, the noise scaled
     # with them (the loop is linear in gust and noise together)
@@ -207,9 +212,13 @@ def _cs25_gusts(
     return dict(
         rule="CS-25.341(a): U_ds = U_ref (H/106.68 m)^(1/6), U_ref 17.07 m/s EAS at sea level",
         scaling=(
-            f"H = {cfg.gust_scale:g} H_full (length scale); U_ds = U_ds,full V / "
-            f"{cfg.gust_reference_speed:g} m/s (the full-scale gust angle kept)"
+            f"H = {cfg.gust_scale:g} H_full (length scale); U_ds = U_ds,full f(V) V_C / "
+            f"{cfg.gust_reference_speed:g} m/s (one velocity scale, the model's "
+            f"V_C = {cfg.gust_cruise_factor:g} V_f standing for {cfg.gust_reference_speed:g} "
+            f"m/s EAS); f = 1 up to V_C, 0.5 at V_D = {cfg.gust_dive_factor:g} V_f"
         ),
+        V_C=cfg.gust_cruise_factor * vf,
+        V_D=cfg.gust_dive_factor * vf,
         noise_px=cfg.noise_px,
         cases=cases,
         peak_deflection=peak_d,
@@ -219,6 +228,13 @@ def _cs25_gusts(
         limits=dict(max_deflection=act.max_deflection, max_rate=act.max_rate),
         within_limits=bool(peak_d <= act.max_deflection and peak_r <= act.max_rate),
         fraction_held=float(held),
+        floor_peak_deflection=floor_d,
+        floor_peak_rate=floor_r,
+        # the largest fraction of these gusts ANY controller could keep within the limits
+        # (null when the plant is stable at every gust speed: no floor)
+        fraction_held_at_floor=(
+            min(act.max_deflection / floor_d, act.max_rate / floor_r) if floor_r > 0 else None
+        ),
         fraction_held_without_noise=float(held_gust),
         noise_only=noise_only,
     )

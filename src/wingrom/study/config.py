@@ -20,6 +20,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from ..aero import gust
 from ..aero.flaps import Actuator, Flap
 from ..aero.presets import PRESETS, build_wing, preset_name
 from ..aero.wing import DAMPINGS, Wing
@@ -613,8 +614,22 @@ class SuppressionConfig(_Section):
     )
     gust_reference_speed: float = _key(
         130.0,
-        "CS-25 1-cos gusts: full-scale airspeed (m/s EAS) whose gust angle U_ds / V the "
-        "model keeps",
+        "CS-25 1-cos gusts: the full-scale design cruise speed V_C (m/s EAS) that the "
+        "model's V_C stands for; gust velocities scale by model V_C / this",
+    )
+    gust_cruise_factor: float = _key(
+        0.96,
+        "CS-25 1-cos gusts: the model's design cruise speed V_C / flutter speed "
+        "(0.8 gust_dive_factor, CS-25.335(b)); U_ref is full up to V_C",
+    )
+    gust_dive_factor: float = _key(
+        1.2,
+        "CS-25 1-cos gusts: the model's design dive speed V_D / flutter speed (the top of "
+        "the envelope); U_ref is halved there (CS-25.341(a)(5)(ii))",
+    )
+    gust_factors: tuple[float, ...] = _key(
+        (0.8, 1.0, 1.1, 1.2),
+        "airspeeds / flutter speed of the CS-25 1-cos gust cases, up to gust_dive_factor",
     )
     vision: bool = _key(False, "also run the loop fed by pixels tracked in rendered frames")
     vision_gate_px: float = _key(
@@ -707,6 +722,20 @@ class SuppressionConfig(_Section):
                     source,
                 )
         self._positive(("gust_scale", "gust_reference_speed"), source)
+        if not self.gust_cruise_factor < self.gust_dive_factor:
+            raise self._bad(
+                "gust_cruise_factor",
+                f"the design cruise speed must lie below the dive speed (gust_dive_factor "
+                f"{self.gust_dive_factor:g}), got {self.gust_cruise_factor!r}",
+                source,
+            )
+        if not self.gust_factors or max(self.gust_factors) > self.gust_dive_factor:
+            raise self._bad(
+                "gust_factors",
+                f"one or more airspeeds up to gust_dive_factor ({self.gust_dive_factor:g}; "
+                f"CS-25.341 defines no gust above V_D), got {list(self.gust_factors)}",
+                source,
+            )
         if not isinstance(self.vision, bool):
             raise self._bad("vision", f"true or false, got {self.vision!r}", source)
         if self.vision_measurement not in MEASUREMENTS:
@@ -735,6 +764,56 @@ class SuppressionConfig(_Section):
         (0.0, 6.283185307179586)
         """
         return hz_to_rad((0.0, self.band_hz))  # type: ignore[return-value]
+
+    def cs25_gust(self, H_full: float, V: float, V_f: float) -> tuple[float, float]:
+        """The model-scale CS-25.341(a) 1-cos gust of full-scale gradient ``H_full``.
+
+        Lengths scale by ``gust_scale``, velocities by one fixed ratio, the model's design
+        cruise speed ``V_C = gust_cruise_factor V_f`` over the full-scale
+        ``gust_reference_speed``, so the model at airspeed ``V`` stands for the aircraft
+        at ``V gust_reference_speed / V_C`` and meets its gust angle. ``U_ref`` is full up
+        to ``V_C`` and halved at ``V_D = gust_dive_factor V_f``
+        (:func:`wingrom.aero.gust.design_speed_factor`); sea level, ``F_g = 1``.
+
+        Parameters
+        ----------
+        H_full : float
+            Full-scale gust gradient (m), 9.144-106.68 m.
+        V : float
+            Model airspeed (m/s), at most ``V_D``.
+        V_f : float
+            The model's open-loop flutter speed (m/s).
+
+        Returns
+        -------
+        H : float
+            Model-scale gradient (m).
+        U_ds : float
+            Model-scale design gust velocity (m/s).
+
+        Raises
+        ------
+        WingromError
+            For ``H_full`` outside CS-25.341's range or ``V`` above ``V_D``.
+
+        References
+        ----------
+        EASA CS-25 Amendment 27, CS 25.341(a), CS 25.335(b).
+
+        Examples
+        --------
+        At the design dive speed the gust is half the cruise-speed one:
+
+        >>> cfg = SuppressionConfig()
+        >>> H, U_c = cfg.cs25_gust(106.68, 0.96 * 70.0, 70.0)
+        >>> _, U_d = cfg.cs25_gust(106.68, 1.2 * 70.0, 70.0)
+        >>> round(H, 3), round(U_c, 3), round(U_d / U_c, 12)
+        (5.334, 8.824, 0.5)
+        """
+        V_C = self.gust_cruise_factor * V_f
+        factor = gust.design_speed_factor(V, V_C, self.gust_dive_factor * V_f)
+        scale = V_C / self.gust_reference_speed
+        return self.gust_scale * H_full, gust.design_gust_velocity(H_full) * factor * scale
 
     def flapped_wing(self, wing: str = "paper") -> Wing:
         """The configured wing (:func:`~wingrom.aero.presets.build_wing`) with this flap.

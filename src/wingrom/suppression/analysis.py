@@ -14,7 +14,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg as sla
 
+from ..errors import EstimationError
 from ..lti.simulate import discretize
 from ..lti.system import StateSpace
 from .design import Controller
@@ -294,6 +296,108 @@ def gust_response(
     res = {o: out[:, j] for j, o in enumerate(outputs)}
     res["command"] = cmd
     return res
+
+
+def effort_floor(
+    plant: StateSpace, gust: np.ndarray, dt: float, outputs: Sequence[str]
+) -> dict[str, float]:
+    """The least peak of command-path outputs that any causal stabilising controller needs.
+
+    Sampled plant ``x[k+1] = Ad x[k] + Bu u[k] + Bw w[k]`` (ZOH at ``dt``, the gust
+    ``w`` held over each frame), at rest until the gust arrives in frame ``k0``, so a
+    causal controller's command is zero before ``k0``. Each eigenvalue ``lam`` of
+    ``Ad`` with ``|lam| > 1``, left eigenvector ``y``, gives the mode ``xi = y^H x`` with
+    ``xi[k+1] = lam xi[k] + b_u u[k] + b_w w[k]``; it returns to rest only if
+    ``b_u U(lam) = -b_w W(lam)`` (``U(lam) = sum_{k >= k0} u[k] lam^-(k - k0)``). An
+    output ``z = G_zu u`` that depends on the command alone (the actuator's deflection
+    and rate) then has ``Z(lam) = G_zu(lam) U(lam)``, and ``|Z(lam)| <= max_k |z[k]|
+    |lam| / (|lam| - 1)`` bounds its peak from below::
+
+        max_k |z[k]| >= (|lam| - 1) / |lam| |G_zu(lam) b_w W(lam) / b_u|
+
+    whatever the controller (linear or not, with any delay or none), as long as it
+    does not act before the gust: a floor set by the plant and the gust alone. With
+    several unstable modes the largest floor is returned. It is not attained in general
+    (it would need the gust known at its onset, and the command's phase matched to the
+    mode for all time); a controller within a small factor of it is near what the flap
+    can do.
+
+    Parameters
+    ----------
+    plant : StateSpace
+        Continuous plant, inputs ``[command, gust]`` (one command, then one gust).
+    gust : ndarray, shape (N,)
+        Gust per frame (held over the frame, as :func:`gust_response` holds it).
+    dt : float
+        Frame period (s).
+    outputs : sequence of str
+        Plant outputs driven by the command alone (e.g. ``"flap_deflection"``,
+        ``"flap_rate"``).
+
+    Returns
+    -------
+    dict
+        ``name -> floor`` (same units as the output); 0 for a stable plant.
+
+    Raises
+    ------
+    EstimationError
+        ``outputs`` naming an output that sees the unstable mode or the gust (the floor
+        holds for command-path outputs only), or ``plant`` whose unstable mode the
+        command cannot move.
+
+    Examples
+    --------
+    The unstable plant ``x' = x + u + w`` with ``u`` seen through a fast lag, under a
+    gust that stays on: in the end any stabilising ``u`` must cancel it (``u = -1``),
+    and the floor lies just below that:
+
+    >>> g = StateSpace([[1.0, 0.0], [0.0, -50.0]], [[1.0, 1.0], [50.0, 0.0]],
+    ...                [[1.0, 0.0], [0.0, 1.0]], output_names=["x", "u_lag"])
+    >>> round(effort_floor(g, np.ones(2000), 0.01, ["u_lag"])["u_lag"], 3)
+    0.975
+    """
+    nu = 1
+    if plant.B.shape[1] != 2:
+        raise EstimationError(
+            f"plant: the floor needs inputs [command, gust], got {plant.B.shape[1]} inputs"
+        )
+    w = np.asarray(gust, float).ravel()
+    Ad, Bd = discretize(plant, dt)
+    idx = []
+    for o in outputs:
+        if o not in plant.output_names:
+            raise EstimationError(f"outputs: {o!r} is not an output of the plant")
+        idx.append(plant.output_names.index(o))
+    C, Du, Dw = plant.C[idx], plant.D[idx, :nu], plant.D[idx, nu:]
+    if np.any(Dw != 0):
+        raise EstimationError("outputs: an output with a gust feed-through is not command-path")
+    lam, Yl, Vr = sla.eig(Ad, left=True, right=True)
+    floors = np.zeros(len(idx))
+    on = np.flatnonzero(w)
+    if on.size == 0:
+        return {o: 0.0 for o in outputs}
+    w = w[on[0] :]  # the controller is at rest until the gust arrives
+    k = np.arange(w.size)
+    for j in np.flatnonzero((np.abs(lam) > 1.0) & (lam.imag >= 0)):
+        l, y, v = lam[j], Yl[:, j].conj(), Vr[:, j]
+        bu, bw = y @ Bd[:, 0], y @ Bd[:, 1]
+        if abs(bu) <= 1e-12 * np.linalg.norm(y) * np.linalg.norm(Bd[:, 0]):
+            raise EstimationError(
+                f"plant: the command cannot move the unstable mode at |z| = {abs(l):.6g}"
+            )
+        if np.any(np.abs(C @ v) > 1e-8 * np.linalg.norm(C, axis=1) * np.linalg.norm(v)):
+            raise EstimationError(
+                "outputs: an output sees the unstable mode, so it is not command-path"
+            )
+        # G_zu(lam) on the complement of the mode (C v = 0 makes it well defined)
+        rhs = Bd[:, 0] - v * (y @ Bd[:, 0]) / (y @ v)
+        X = np.linalg.lstsq(l * np.eye(Ad.shape[0]) - Ad, rhs, rcond=None)[0]
+        G = C @ X + Du[:, 0]
+        W = np.sum(w * l ** (-k.astype(float)))
+        floor = (abs(l) - 1) / abs(l) * np.abs(G * bw * W / bu)
+        floors = np.maximum(floors, floor)
+    return {o: float(f) for o, f in zip(outputs, floors, strict=True)}
 
 
 def plant_dt(ctrl: Controller | PerspectiveController | None, plant: StateSpace) -> float:
