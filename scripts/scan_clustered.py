@@ -9,12 +9,8 @@ benchmarks/results/clustered.json (with the commit, date and command of the run)
 from __future__ import annotations
 
 import json
-import os
-import platform
-import subprocess
 import sys
 import warnings
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -23,22 +19,11 @@ import wingrom as wr
 from wingrom.files import write_text
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+from provenance import meta  # noqa: E402  (the benchmarks' one record of a run)
+
 DATA = ROOT / "tests" / "data" / "clustered"
 OUT = ROOT / "benchmarks" / "results" / "clustered.json"
-
-
-def _meta() -> dict:
-    """Commit, date, command and machine of this run."""
-    git = subprocess.run(
-        ["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True, check=False
-    )
-    return {
-        "commit": git.stdout.strip() or "unknown",
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "command": " ".join(["python", "scripts/scan_clustered.py", *sys.argv[1:]]),
-        "cores": os.cpu_count(),
-        "python": platform.python_version(),
-    }
 
 
 def main() -> None:
@@ -70,7 +55,8 @@ def main() -> None:
                 f"max Re {worst:.3g}"
             )
         systems[path.stem] = entry
-    write_text(OUT, json.dumps({**_meta(), "systems": systems}, indent=2) + "\n")
+    command = " ".join(["python", "scripts/scan_clustered.py", *sys.argv[1:]])
+    write_text(OUT, json.dumps({**meta(__file__, command), "systems": systems}, indent=2) + "\n")
     print(f"wrote {OUT.relative_to(ROOT)}")
 
 
