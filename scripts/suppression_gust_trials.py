@@ -5,8 +5,12 @@ the closed-loop spectral radius and the peak flap deflection and rate over the s
 CS-25.341(a) gusts of ``wingrom suppress`` (``cs25_gusts``): with the 0.1 px pixel noise,
 without it, and the noise alone (no gust). Designs:
 
-* the gust-alleviation LQG at 0.8 x (its margins also at 0.5 x; root-bending RMS under the
-  Dryden gust at 0.8 x) for several flap and root-bending weights;
+* the gust-alleviation LQG designed at 0.8 x, checked at 0.5 x and at the factors asked for
+  below the switch (margins, closed-loop radius also at 0.9 x, peaks at both speeds, root-bending
+  RMS under the Dryden gust): the retained frequency-shaped design (root bending weighted
+  through a low-pass, the flap command through a high-pass) and variants of its weights, and
+  the unshaped LQG before it. Its gusts have the consistent amplitude ``_u_ds``: a fixed
+  velocity scale V_C,model / 130 m/s and CS-25.341(a)(5)(ii)'s U_ref halved from V_C to V_D;
 * the flutter LQG/LTR of the interpolated schedule's basis at 1.1 and 1.2 x: the retained
   weights with and without the lead, the LQR flap weight raised towards the minimum-energy
   limit, a slower Kalman predictor, first-order roll-offs on the command, the flap rate
@@ -31,8 +35,32 @@ from wingrom.suppression.analysis import gust_response, margins, spectral_radius
 from wingrom.suppression.design import lead, lqg
 from wingrom.suppression.schedule import common_basis, project
 
-#: Gust-alleviation (flap weight, root-bending weight); the first is the default.
-ALLEVIATION = ((1e4, 1.3), (1e5, 1.3), (2e5, 1.3), (1e4, 0.1))
+#: Unshaped: the root bending weighted as it is, no high-pass on the flap command.
+_FLAT = dict(alleviation_corner_hz=0.0, alleviation_highpass_weight=0.0)
+#: Gust-alleviation designs: name and the changes to the retained settings.
+ALLEVIATION = (
+    ("retained (root bending low-passed 0.2 Hz, command high-passed 1.5 Hz, 1e5)", {}),
+    ("unshaped, flap weight 1e4, root bending 1.3 (before)", _FLAT),
+    ("unshaped, flap weight 1e5", dict(_FLAT, alleviation_effort_weight=1e5)),
+    ("unshaped, flap weight 2e5", dict(_FLAT, alleviation_effort_weight=2e5)),
+    ("unshaped, root bending 0.1", dict(_FLAT, alleviation_weight=0.1)),
+    ("root bending low-passed only", dict(alleviation_highpass_weight=0.0)),
+    ("command high-passed only", dict(alleviation_corner_hz=0.0)),
+    ("high-pass weight 6e4", dict(alleviation_highpass_weight=6e4)),
+    ("high-pass weight 3e5", dict(alleviation_highpass_weight=3e5)),
+    (
+        "low-pass 0.3 Hz, high-pass 3 Hz, 3e5",
+        dict(
+            alleviation_corner_hz=0.3, alleviation_highpass_hz=3.0, alleviation_highpass_weight=3e5
+        ),
+    ),
+    ("low-pass two sections", dict(alleviation_corner_order=2)),
+    ("high-pass two sections", dict(alleviation_highpass_order=2)),
+    ("recovery 0.3", dict(alleviation_recovery=0.3)),
+    ("flap weight 1e3", dict(alleviation_effort_weight=1e3)),
+    ("reduced order 8", dict(order=8)),
+    ("reduced order 16", dict(order=16)),
+)
 #: Flutter designs: name and the changes to the retained one (``pole``: of its lead).
 FLUTTER = (
     ("retained", None),
@@ -63,6 +91,65 @@ def _peaks(cfg, plants, V, k) -> tuple[float, float, float, float, float, float]
     r = gust_response(plants(V), k, np.zeros(longest), names, noise_px=cfg.noise_px)
     alone = [float(np.max(np.abs(r[n]))) for n in names]
     return (*with_n, *without, *alone)
+
+
+def _u_ds(H_full: float, V: float, vf: float) -> float:
+    """Model gust velocity: V_C,model / 130 m/s x U_ds,full, U_ref halved from V_C to V_D."""
+    VC, VD = 0.96 * vf, 1.2 * vf  # model V_C = 0.8 V_D (CS-25.335(b)), V_D = top of the envelope
+    factor = float(np.interp(V, [VC, VD], [1.0, 0.5]))  # 1 below V_C
+    return gust.design_gust_velocity(H_full) * factor * VC / 130.0
+
+
+def _alleviation_peaks(cfg, plants, V, k, vf) -> tuple[float, ...]:
+    """Peak abs deflection and rate under ``_u_ds`` gusts: with noise, without, noise alone."""
+    names = ["flap_deflection", "flap_rate"]
+    with_n, without, longest = [0.0, 0.0], [0.0, 0.0], 0
+    for H_full in S.CS25_GRADIENTS:
+        H = cfg.gust_scale * H_full
+        _, w = gust.one_minus_cosine(V, H, 2 * H / V + 1.0, cfg.frame_rate,
+                                     U_ds=_u_ds(H_full, V, vf), start=0.05)  # fmt: skip
+        longest = max(longest, w.shape[0])
+        for store, noise in ((with_n, cfg.noise_px), (without, 0.0)):
+            r = gust_response(plants(V), k, w[:, 0], names, noise_px=noise)
+            for i, n in enumerate(names):
+                store[i] = max(store[i], float(np.max(np.abs(r[n]))))
+    r = gust_response(plants(V), k, np.zeros(longest), names, noise_px=cfg.noise_px)
+    return (*with_n, *without, *(float(np.max(np.abs(r[n]))) for n in names))
+
+
+def _alleviation_rows(cfg, plants, vf: float, act, factors) -> None:
+    """Rows per alleviation design: its peaks at each of ``factors``, at 0.5 x and just below
+    the switch (``held``: the fraction of the gust within both limits there, with the noise)."""
+    print(
+        "\n| design | at | gain margin 0.5 x / here | phase margin 0.5 x / here "
+        "| abs(z) 0.5 / here / 0.9 x | peak rad / rad/s | without noise | noise alone "
+        "| held | Dryden root-bending RMS |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    V5, V9 = round(0.5 * vf, 6), round(0.9 * vf, 6)
+    top = round((cfg.switch_factor - 1e-4) * vf, 6)  # the fastest airspeed it flies at
+    for f in factors:
+        V = round(f * vf, 6)
+        _, w = gust.dryden(V, cfg.duration, cfg.frame_rate, sigma=cfg.gust_sigma,
+                           L=cfg.gust_length)  # fmt: skip
+        ol = rms(gust_response(plants(V), None, w[:, 0], ["root_bending"])["root_bending"])
+        for name, change in ALLEVIATION:
+            c = dataclasses.replace(cfg, **change)
+            k = S._alleviation(c, plants, round(cfg.alleviation_factor * vf, 6))
+            cl = gust_response(plants(V), k, w[:, 0], ["root_bending"], noise_px=cfg.noise_px)
+            m5, m = margins(plants(V5), k), margins(plants(V), k)
+            rho = [spectral_radius(plants(x), k) for x in (V5, V, V9)]
+            for x in dict.fromkeys((V, V5, top)):
+                d, r, d0, r0, dn, rn = _alleviation_peaks(cfg, plants, x, k, vf)
+                held = min(act.max_deflection / d, act.max_rate / r)
+                print(
+                    f"| {name} | {x / vf:.4g} x | {m5.gain_db:.2f} / {m.gain_db:.2f} dB "
+                    f"| {m5.phase_deg:.1f} / {m.phase_deg:.1f} deg "
+                    f"| {rho[0]:.6f} / {rho[1]:.6f} / {rho[2]:.6f} "
+                    f"| {d:.3f} / {r:.2f} | {d0:.3f} / {r0:.2f} | {dn:.3f} / {rn:.2f} "
+                    f"| {100 * held:.0f} % | {100 * (rms(cl['root_bending']) / ol - 1):+.1f} % |",
+                    flush=True,
+                )
 
 
 def _row(cfg, plants, V, k, name: str, act, vf: float) -> None:
@@ -98,21 +185,7 @@ def _main() -> None:
     for f in args.factors:
         V = round(f * vf, 6)
         if f < cfg.switch_factor:
-            _, w = gust.dryden(V, cfg.duration, cfg.frame_rate, sigma=cfg.gust_sigma,
-                               L=cfg.gust_length)  # fmt: skip
-            ol = rms(gust_response(plants(V), None, w[:, 0], ["root_bending"])["root_bending"])
-            for ew, pw in ALLEVIATION:
-                c = dataclasses.replace(cfg, alleviation_effort_weight=ew, alleviation_weight=pw)
-                k = S._alleviation(c, plants, round(cfg.alleviation_factor * vf, 6))
-                cl = gust_response(plants(V), k, w[:, 0], ["root_bending"], noise_px=cfg.noise_px)
-                m5 = margins(plants(round(0.5 * vf, 6)), k)
-                name = (
-                    f"alleviation, flap weight {ew:g}, root bending {pw:g} (Dryden root bending "
-                    f"{100 * (rms(cl['root_bending']) / ol - 1):+.1f} %; at 0.5 x "
-                    f"{m5.gain_db:.1f} dB / {m5.phase_deg:.0f} deg)"
-                )
-                _row(cfg, plants, V, k, name, act, vf)
-            continue
+            continue  # the alleviation design: its own table below
         i = list(cfg.schedule_factors).index(f)
         W, T = common_basis(S._pixels(plants(cfg.schedule_reference * vf)), cfg.schedule_order,
                             cfg.band_rad())  # fmt: skip
@@ -139,6 +212,9 @@ def _main() -> None:
             if p["filt"] is not None and p["filt"] != (1.0, 0.0, 0.0):
                 k = lead(k, *p["filt"])
             _row(cfg, plants, V, k, f"flutter LQG/LTR, {name}", act, vf)
+    below = [f for f in args.factors if f < cfg.switch_factor]
+    if below:
+        _alleviation_rows(cfg, plants, vf, act, below)
 
 
 if __name__ == "__main__":

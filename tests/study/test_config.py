@@ -137,3 +137,18 @@ def test_bands_in_rad_per_s_are_two_pi_hz():
     assert cfg.band_rad() == (0.0, 2 * np.pi * 150.0)
     assert cfg.estimation.band_rad() == (0.0, 2 * np.pi * 250.0)
     assert cfg.suppression.band_rad() == (0.0, 2 * np.pi * 60.0)
+
+
+def test_alleviation_frequency_weights_are_checked():
+    # 0 is allowed where it switches a weight or its filter off, nowhere else
+    ok = config.SuppressionConfig(alleviation_corner_hz=0.0, alleviation_highpass_weight=0.0)
+    assert ok.alleviation_corner_hz == 0.0 and ok.alleviation_highpass_weight == 0.0
+    for key, value in (
+        ("alleviation_corner_hz", -0.3),
+        ("alleviation_corner_order", 0),
+        ("alleviation_highpass_weight", -1.0),
+        ("alleviation_highpass_hz", 0.0),
+        ("alleviation_highpass_order", 1.5),
+    ):
+        with pytest.raises(wr.ConfigError, match=rf"^config: \[suppression\] {key}: "):
+            config.SuppressionConfig(**{key: value})

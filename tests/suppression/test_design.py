@@ -131,3 +131,91 @@ def test_lead_settings_are_checked(tmp_path):
         f.write_text(f"[suppression]\n{text}\n")
         with pytest.raises(ConfigError, match=rf"\[suppression\] {key}:"):
             config.load(f)
+
+
+def test_frequency_weighted_outputs_are_the_filters_in_series_with_the_plant():
+    """Each weighted output is sqrt(weight) F(s) y with F python-control's transfer function."""
+    from wingrom.errors import WingromError
+    from wingrom.suppression.design import OutputWeight, frequency_weighted
+
+    plant = _section_plant(1.0)
+    weights = [
+        OutputWeight("alpha", 4.0, corner_hz=0.5, order=2),
+        OutputWeight("h", 9.0, corner_hz=2.0, highpass=True, order=2),
+        OutputWeight("h", 0.25),
+    ]
+    s = frequency_weighted(plant, 1, weights)
+    assert s.output_names == ("h", "alpha:weighted", "h:weighted", "h:weighted2")
+    assert s.n == plant.n + 4 and s.input_names == plant.input_names
+    P = control.ss(plant.A, plant.B, plant.C, plant.D)
+    a, b = 2 * np.pi * 0.5, 2 * np.pi * 2.0
+    refs = [
+        control.ss(P[0, :]),
+        2.0 * control.tf([a * a], [1.0, 2 * a, a * a]) * P[1, :],
+        3.0 * control.tf([1.0, 0.0, 0.0], [1.0, 2 * b, b * b]) * P[0, :],
+        0.5 * control.ss(P[0, :]),
+    ]
+    w = np.logspace(-2, 2, 60)
+    got = s.freqresp(w)
+    for i, ref in enumerate(refs):
+        np.testing.assert_allclose(
+            got[i], control.frequency_response(ref, w).complex.reshape(2, -1), rtol=1e-9, atol=1e-12
+        )
+    for bad, name in (
+        (OutputWeight("beta", 1.0), "weights"),
+        (OutputWeight("h", -1.0), "weight"),
+        (OutputWeight("h", 1.0, corner_hz=-1.0), "corner_hz"),
+        (OutputWeight("h", 1.0, highpass=True), "corner_hz"),
+        (OutputWeight("h", 1.0, corner_hz=1.0, order=0), "order"),
+    ):
+        with pytest.raises(WingromError, match=rf"^{name}:"):
+            frequency_weighted(plant, 1, [bad])
+    with pytest.raises(WingromError, match=r"^n_measured:"):
+        frequency_weighted(plant, 3, weights)
+
+
+def test_shaped_lqg_is_python_controls_dlqr_on_the_high_passed_command():
+    """The LQR poles are python-control's ``dlqr`` (cross term ``N``) on the plant and
+    ``F = (s / (s + w))^2`` sampled by ``c2d``; the loop on the design model has the LQR
+    and the predictor poles (separation); weight 0 gives ``lqg``'s command."""
+    from wingrom.errors import WingromError
+    from wingrom.lti.simulate import discretize
+    from wingrom.suppression.design import shaped_lqg
+
+    vf = TypicalSection().flutter().speed
+    plant = _section_plant(0.8 * vf)
+    dt, q, r, hz = 0.05, 5.0, 0.1, 0.5
+    k = shaped_lqg(
+        plant, dt, highpass_weight=q, highpass_hz=hz, highpass_order=2, effort_weight=r,
+        noise_px=1e-3, recovery=0.1,
+    )  # fmt: skip
+    assert k.n == plant.n + 2 and k.meta["highpass"] == (q, hz, 2) and not np.any(k.D)
+    wc = 2 * np.pi * hz
+    Pd = control.c2d(control.ss(plant.A, plant.B[:, :1], plant.C, 0), dt, "zoh")
+    Fd = control.c2d(control.ss(control.tf([1.0, 0.0, 0.0], [1.0, 2 * wc, wc * wc])), dt, "zoh")
+    G = control.append(Pd, Fd)
+    A, B = G.A, G.B @ np.ones((2, 1))
+    C, D = G.C, G.D @ np.ones((2, 1))
+    W = np.diag([1.0, 1.0, q])  # state_weight 1 on h and alpha, q on F u
+    Q = C.T @ W @ C
+    _, _, ref = control.dlqr(A, B, 0.5 * (Q + Q.T), r + D.T @ W @ D, C.T @ W @ D)
+    Ad, Bd = discretize(k.plant, dt)
+    lqr = np.linalg.eigvals(Ad - Bd[:, :1] @ -k.C)
+    np.testing.assert_allclose(np.sort_complex(lqr), np.sort_complex(ref), rtol=0, atol=1e-9)
+    H = k.plant.C[: k.B.shape[1]]
+    est = np.linalg.eigvals(Ad - k.B @ H)
+    loop = np.linalg.eigvals(np.block([[Ad, Bd[:, :1] @ k.C], [k.B @ H, k.A]]))
+    np.testing.assert_allclose(
+        np.sort_complex(loop), np.sort_complex(np.concatenate([lqr, est])), rtol=0, atol=1e-7
+    )
+    plain = lqg(plant, dt, effort_weight=r, noise_px=1e-3, recovery=0.1)
+    k0 = shaped_lqg(plant, dt, effort_weight=r, noise_px=1e-3, recovery=0.1)
+    np.testing.assert_allclose(k0.C[:, : plant.n], plain.C, rtol=1e-8, atol=1e-12)
+    assert np.all(np.abs(k0.C[:, plant.n :]) < 1e-12)
+    for kw, name in (
+        (dict(highpass_weight=-1.0), "highpass_weight"),
+        (dict(highpass_hz=0.0), "highpass_hz"),
+        (dict(highpass_order=0), "highpass_order"),
+    ):
+        with pytest.raises(WingromError, match=rf"^{name}:"):
+            shaped_lqg(plant, dt, **kw)

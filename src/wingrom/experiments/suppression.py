@@ -31,7 +31,14 @@ from ..suppression.analysis import (
     margins,
     spectral_radius,
 )
-from ..suppression.design import Controller, lead, lqg
+from ..suppression.design import (
+    Controller,
+    OutputWeight,
+    frequency_weighted,
+    lead,
+    lqg,
+    shaped_lqg,
+)
 from ..suppression.export import export, export_schedule, schedule_folder
 from ..suppression.plant import camera_plant
 from ..suppression.schedule import InterpolatedSchedule, interpolated_schedule
@@ -258,17 +265,32 @@ def _design(cfg: SuppressionConfig, plants: _Plants, V: float, order: int | None
 
 
 def _alleviation(cfg: SuppressionConfig, plants: _Plants, V: float) -> Controller:
-    """Gust-alleviation LQG at ``V``: root bending regulated, pixels measured."""
+    """Gust-alleviation LQG at ``V``: pixels measured, root bending regulated.
+
+    Frequency-shaped: the root bending weighted through a low-pass (the slow response
+    that dominates under turbulence), the flap command through a high-pass on top of
+    its plain weight (a fast flap, which the short certification gusts would call for,
+    is expensive).
+    """
     g = plants(V)
     npx = g.meta["n_pixels"]
     gp = g.select(outputs=[*g.output_names[:npx], "root_bending"])
     rom = reduce(gp, cfg.order, "mflmr", band=cfg.band_rad())
-    return lqg(
-        rom,
+    bending = OutputWeight(
+        "root_bending",
+        cfg.alleviation_weight,
+        corner_hz=cfg.alleviation_corner_hz,
+        order=cfg.alleviation_corner_order,
+    )
+    return shaped_lqg(
+        frequency_weighted(rom, npx, [bending]),
         1.0 / cfg.frame_rate,
+        highpass_weight=cfg.alleviation_highpass_weight,
+        highpass_hz=cfg.alleviation_highpass_hz,
+        highpass_order=cfg.alleviation_highpass_order,
         state_weight=0.0,
         effort_weight=cfg.alleviation_effort_weight,
-        performance_weight=cfg.alleviation_weight,
+        performance_weight=1.0,
         n_measured=npx,
         noise_px=cfg.noise_px,
         recovery=cfg.alleviation_recovery,

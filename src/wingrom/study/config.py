@@ -549,6 +549,23 @@ class SuppressionConfig(_Section):
     alleviation_effort_weight: float = _key(1e4, "gust-alleviation LQR weight on the flap")
     alleviation_weight: float = _key(1.3, "gust-alleviation LQR weight on the root bending")
     alleviation_recovery: float = _key(0.03, "gust-alleviation loop-transfer recovery")
+    alleviation_corner_hz: float = _key(
+        0.2,
+        "gust-alleviation: corner of the low-pass through which the root bending is "
+        "weighted, Hz (0: the root bending itself)",
+    )
+    alleviation_corner_order: int = _key(
+        1, "gust-alleviation: first-order sections of that low-pass"
+    )
+    alleviation_highpass_weight: float = _key(
+        1e5,
+        "gust-alleviation LQR weight on the high-passed flap command, on top of "
+        "alleviation_effort_weight (0: none)",
+    )
+    alleviation_highpass_hz: float = _key(1.5, "gust-alleviation: corner of that high-pass, Hz")
+    alleviation_highpass_order: int = _key(
+        1, "gust-alleviation: first-order sections of that high-pass"
+    )
     switch_factor: float = _key(
         0.9,
         "airspeed / open-loop flutter speed at which the schedule switches from gust "
@@ -633,7 +650,13 @@ class SuppressionConfig(_Section):
         self._check("config")
 
     def _check(self, source: str) -> SuppressionConfig:
-        zero_ok = ("zeta", "recovery", "alleviation_recovery")
+        zero_ok = (
+            "zeta",
+            "recovery",
+            "alleviation_recovery",
+            "alleviation_corner_hz",
+            "alleviation_highpass_weight",
+        )
 
         def number(key: str, v: Any, low: float, closed: bool) -> None:
             ok = isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)

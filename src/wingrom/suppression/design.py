@@ -22,6 +22,7 @@ Systems, 3rd ed. (Sec. 8.3, computational delay).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -530,4 +531,327 @@ def lead(ctrl: Controller, gain: float, zero: float, pole: float) -> Controller:
     meta["lead"] = (gain, float(zero), float(pole))
     return Controller(
         A, B, C, np.zeros((1, p)), ctrl.dt, ctrl.input_names, ctrl.output_names, None, meta
+    )
+
+
+@dataclass(frozen=True)
+class OutputWeight:
+    """An LQR weight on one plant output, taken through a first-order filter chain.
+
+    ``order`` first-order sections of corner ``corner_hz``: the low-pass
+    ``(w / (s + w))^order`` or, with ``highpass``, ``(s / (s + w))^order``
+    (``w = 2 pi corner_hz``); ``corner_hz = 0`` weights the output itself.
+
+    Attributes
+    ----------
+    output : str
+        Name of the plant output weighted.
+    weight : float
+        LQR weight on the filtered output (its square is summed per frame).
+    corner_hz : float
+        Corner of each section (Hz); 0 for no filter.
+    highpass : bool
+        High-pass instead of low-pass sections.
+    order : int
+        Number of sections (>= 1).
+
+    Examples
+    --------
+    >>> OutputWeight("root_bending", 1.3, corner_hz=0.3).highpass
+    False
+    """
+
+    output: str
+    weight: float
+    corner_hz: float = 0.0
+    highpass: bool = False
+    order: int = 1
+
+
+def frequency_weighted(plant: StateSpace, n_measured: int, weights: Any) -> StateSpace:
+    """The plant with frequency-weighted regulated outputs, for :func:`lqg`.
+
+    Each :class:`OutputWeight` appends its filter's states, driven by the plant output,
+    and one output ``sqrt(weight)`` times the filtered signal. The result keeps the
+    plant's inputs and its first ``n_measured`` outputs (the measurements) and puts the
+    weighted outputs after them, so ``lqg(shaped, dt, state_weight=0,
+    performance_weight=1, n_measured=n_measured)`` minimises ``sum_k (sum_i weight_i
+    |F_i(z) y_i|^2 + effort_weight |u|^2)`` with the frequency weights ``F_i`` realised
+    as states of the design model (frequency-shaped LQG): e.g. a low-passed root bending
+    regulates the response to long gusts only, a high-passed flap deflection makes fast
+    flap motion expensive and slow motion cheap. The filter states are known functions
+    of the plant's, so the Kalman predictor of the shaped model estimates them too and
+    the controller's state is still the predictor of its design model.
+
+    Parameters
+    ----------
+    plant : StateSpace
+        Continuous (reduced) plant, measurements first.
+    n_measured : int
+        Number of leading outputs that are measurements.
+    weights : sequence of OutputWeight
+        The weighted outputs (names of ``plant``'s outputs).
+
+    Returns
+    -------
+    StateSpace
+        States ``[plant states, filter states]``, the plant's inputs, outputs
+        ``[measurements, weighted outputs]`` (named ``"<output>:weighted"``, numbered
+        when one output is weighted twice).
+
+    Raises
+    ------
+    WingromError
+        For an unknown output name (``weights``), a weight that is not a finite
+        number >= 0 or above :data:`MAX_WEIGHT` (``weight``), a corner that is not a
+        finite number >= 0 (``corner_hz``), a high-pass without a corner, an order < 1
+        (``order``) or an ``n_measured`` outside ``1..outputs``.
+
+    References
+    ----------
+    Gupta, N. K. (1980) Frequency-shaped cost functionals: extension of
+    linear-quadratic-Gaussian design methods. J. Guidance and Control 3(6), 529-535.
+    Anderson and Moore (1990), Ch. 9 (frequency shaping).
+
+    Examples
+    --------
+    >>> g = StateSpace([[-1.0]], [[1.0]], [[1.0], [2.0]], output_names=["y", "z"])
+    >>> s = frequency_weighted(g, 1, [OutputWeight("z", 4.0, corner_hz=1.0)])
+    >>> s.n, s.output_names
+    (2, ('y', 'z:weighted'))
+    >>> float(s.dcgain()[1, 0])  # sqrt(4) x 2 x the low-pass's unit DC gain
+    4.0
+    """
+    p = plant.noutputs
+    if isinstance(n_measured, bool) or not isinstance(n_measured, int | np.integer):
+        raise WingromError(f"n_measured: an integer in 1..{p}, got {n_measured!r}")
+    if not 1 <= int(n_measured) <= p:
+        raise WingromError(f"n_measured: must lie in 1..{p}, got {n_measured}")
+    n_measured = int(n_measured)
+    n, m = plant.n, plant.ninputs
+    A_f, B_f, C_f, D_f, names, states = [], [], [], [], [], []
+    nf = 0
+    for i, w in enumerate(weights):
+        if not isinstance(w, OutputWeight):
+            raise WingromError(f"weights: entry {i} is not an OutputWeight, got {w!r}")
+        if w.output not in plant.output_names:
+            raise WingromError(
+                f"weights: {w.output!r} is not an output of the plant; choose one of "
+                f"{', '.join(plant.output_names[n_measured:]) or 'its outputs'}"
+            )
+        g = np.sqrt(_weight(w.weight, "weight", zero=True))
+        wc = 2 * np.pi * positive_float(w.corner_hz, "corner_hz", allow_zero=True)
+        if isinstance(w.order, bool) or not isinstance(w.order, int) or w.order < 1:
+            raise WingromError(f"order: the number of filter sections, >= 1, got {w.order!r}")
+        if w.highpass and wc == 0:
+            raise WingromError("corner_hz: a high-pass needs a corner > 0 Hz")
+        j = plant.output_names.index(w.output)
+        c, d = plant.C[j], plant.D[j]
+        k = 0 if wc == 0 else w.order
+        # sections l_1' = wc (y - l_1), l_i' = wc (l_{i-1} - l_i): l_i = (wc / (s + wc))^i y
+        a = np.zeros((k, n + nf + k))
+        b = np.zeros((k, m))
+        for s in range(k):
+            col = n + nf + s
+            a[s, col] = -wc
+            if s == 0:
+                a[s, :n] = wc * c
+                b[s] = wc * d
+            else:
+                a[s, col - 1] = wc
+        row = np.zeros(n + nf + k)
+        if k and w.highpass:
+            # (s / (s + wc))^k = (1 - wc / (s + wc))^k = sum_i binom(k, i) (-1)^i LP^i
+            row[:n] = c
+            for s in range(1, k + 1):
+                row[n + nf + s - 1] = math.comb(k, s) * (-1) ** s
+            dr = d
+        elif k:
+            row[n + nf + k - 1] = 1.0
+            dr = np.zeros(m)
+        else:
+            row[:n] = c
+            dr = d
+        A_f.append(a)
+        B_f.append(b)
+        C_f.append(g * row)
+        D_f.append(g * dr)
+        name = f"{w.output}:weighted"
+        names.append(name if name not in names else f"{name}{i}")
+        states += [f"{w.output}:filter{i}.{s}" for s in range(k)]
+        nf += k
+    A = np.zeros((n + nf, n + nf))
+    A[:n, :n] = plant.A
+    B = np.vstack([plant.B, np.zeros((nf, m))])
+    r = n
+    for a, b in zip(A_f, B_f, strict=True):
+        A[r : r + a.shape[0], : a.shape[1]] = a
+        B[r : r + a.shape[0]] = b
+        r += a.shape[0]
+    C = np.vstack(
+        [np.hstack([plant.C[:n_measured], np.zeros((n_measured, nf))])]
+        + [np.pad(row, (0, n + nf - row.size))[None, :] for row in C_f]
+    )
+    D = np.vstack([plant.D[:n_measured], *[d[None, :] for d in D_f]])
+    shaped = StateSpace(
+        A,
+        B,
+        C,
+        D,
+        state_names=[*plant.state_names, *states],
+        input_names=plant.input_names,
+        output_names=[*plant.output_names[:n_measured], *names],
+    )
+    shaped.meta.update(plant.meta)
+    return shaped
+
+
+def shaped_lqg(
+    plant: StateSpace,
+    dt: float,
+    *,
+    highpass_weight: float = 0.0,
+    highpass_hz: float = 1.0,
+    highpass_order: int = 1,
+    state_weight: float = 1.0,
+    effort_weight: float = 1.0,
+    performance_weight: float = 0.0,
+    n_measured: int | None = None,
+    noise_px: float = 0.1,
+    recovery: float = 0.0,
+    disturbance_cov: Any = 1.0,
+    max_order: int | None = None,
+) -> Controller:
+    """:func:`lqg` with the flap command also weighted through a high-pass.
+
+    The LQR cost adds ``highpass_weight |F(z) u|^2`` to ``effort_weight |u|^2``,
+    ``F = (s / (s + w))^highpass_order`` (``w = 2 pi highpass_hz``) sampled with the
+    command held over the frame: a command slow against ``highpass_hz`` costs
+    ``effort_weight``, a fast one ``effort_weight + highpass_weight``. With a large
+    ``highpass_weight`` and a small ``effort_weight`` the controller moves the flap
+    freely against slow disturbances and hardly against fast ones (frequency-shaped
+    LQR). ``F``'s low-pass sections ``l_1' = w (u - l_1)``, ``l_i' = w (l_{i-1} - l_i)``
+    are appended to the design model as states driven by the command, so the Kalman
+    predictor and the controller's state are those of the augmented model (its
+    :attr:`Controller.plant`) and ``F u = sum_i binom(k, i) (-1)^i l_i`` (``l_0 = u``)
+    enters the cost with its cross term in ``u``. The predictor is :func:`lqg`'s for
+    ``plant``; the sections follow the command exactly (no noise, no innovation gain).
+
+    Parameters
+    ----------
+    plant : StateSpace
+        Continuous reduced model, one flap command first, disturbances after.
+    dt : float
+        Frame period (s).
+    highpass_weight : float
+        LQR weight on the high-passed command (>= 0; 0 gives :func:`lqg`'s gains).
+    highpass_hz : float
+        Corner of each high-pass section (Hz, > 0).
+    highpass_order : int
+        Number of first-order sections (>= 1).
+    state_weight, effort_weight, performance_weight, n_measured, noise_px, recovery, \
+disturbance_cov, max_order
+        As in :func:`lqg`.
+
+    Returns
+    -------
+    Controller
+        ``highpass_order`` states more than :func:`lqg`'s; ``plant`` the augmented
+        design model; ``meta["highpass"] = (highpass_weight, highpass_hz,
+        highpass_order)``.
+
+    Raises
+    ------
+    WingromError
+        For a weight that is not a finite number >= 0 (``highpass_weight``), a corner
+        that is not > 0 (``highpass_hz``), an order < 1 (``highpass_order``), and
+        everything :func:`lqg` refuses.
+    OrderError
+        For a plant whose first input is not its only command (``plant``).
+
+    References
+    ----------
+    Gupta, N. K. (1980) Frequency-shaped cost functionals: extension of
+    linear-quadratic-Gaussian design methods. J. Guidance and Control 3(6), 529-535.
+    Anderson and Moore (1990), Ch. 9 (frequency shaping) and Ch. 8 (LQG).
+
+    Examples
+    --------
+    >>> g = StateSpace([[0.5, 1.0], [0.0, -1.0]], [[0.0, 0.1], [1.0, 0.0]], [[1.0, 0.0]])
+    >>> k = shaped_lqg(g, 0.01, highpass_weight=10.0, highpass_hz=2.0)
+    >>> k.n, k.meta["highpass"], k.plant.state_names[-1]
+    (3, (10.0, 2.0, 1), 'u0:highpass0')
+    """
+    q = _weight(highpass_weight, "highpass_weight", zero=True)
+    wc = 2 * np.pi * positive_float(highpass_hz, "highpass_hz")
+    k = highpass_order
+    if isinstance(k, bool) or not isinstance(k, int) or k < 1:
+        raise WingromError(f"highpass_order: the number of filter sections, >= 1, got {k!r}")
+    if plant.ninputs < 1:
+        raise OrderError("plant: has no command input")
+    n, m = plant.n, plant.ninputs
+    A = np.zeros((n + k, n + k))
+    A[:n, :n] = plant.A
+    B = np.vstack([plant.B, np.zeros((k, m))])
+    for s in range(k):
+        A[n + s, n + s] = -wc
+        if s == 0:
+            B[n, 0] = wc
+        else:
+            A[n + s, n + s - 1] = wc
+    aug = StateSpace(
+        A,
+        B,
+        np.hstack([plant.C, np.zeros((plant.noutputs, k))]),
+        plant.D,
+        state_names=[
+            *plant.state_names,
+            *(f"{plant.input_names[0]}:highpass{s}" for s in range(k)),
+        ],
+        input_names=plant.input_names,
+        output_names=plant.output_names,
+    )
+    aug.meta.update(plant.meta)
+    base = lqg(
+        plant,
+        dt,
+        state_weight=state_weight,
+        effort_weight=effort_weight,
+        performance_weight=performance_weight,
+        n_measured=n_measured,
+        noise_px=noise_px,
+        recovery=recovery,
+        disturbance_cov=disturbance_cov,
+        max_order=max_order,
+    )
+    p = base.B.shape[1]
+    Ad, Bd = discretize(aug, base.dt)
+    Bu = Bd[:, :1]
+    H, Cz = aug.C[:p], aug.C[p:]
+    Qx = base.meta["state_weight"] * H.T @ H + float(performance_weight) * Cz.T @ Cz
+    e = np.zeros(n + k)  # F u = u + e @ [x, l]
+    for s in range(1, k + 1):
+        e[n + s - 1] = math.comb(k, s) * (-1) ** s
+    Q = Qx + q * np.outer(e, e)
+    S = q * e[:, None]
+    R = np.array([[base.meta["effort_weight"] + q]])
+    X = sla.solve_discrete_are(Ad, Bu, Q, R, s=S)
+    K = np.linalg.solve(R + Bu.T @ X @ Bu, Bu.T @ X @ Ad + S.T)
+    # the sections follow the command exactly: no noise, no innovation gain, zero
+    # covariance (they do not act on the plant, so the pixels do not see them)
+    L = np.vstack([base.B, np.zeros((k, p))])
+    meta = dict(base.meta)
+    for key in ("prediction_cov", "process_cov"):
+        meta[key] = sla.block_diag(base.meta[key], np.zeros((k, k)))
+    meta["highpass"] = (q, float(highpass_hz), k)
+    return Controller(
+        Ad - Bu @ K - L @ H,
+        L,
+        -K,
+        np.zeros((1, p)),
+        base.dt,
+        base.input_names,
+        base.output_names,
+        aug,
+        meta,
     )
