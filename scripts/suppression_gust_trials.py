@@ -29,10 +29,18 @@ import numpy as np
 from wingrom.aero import gust
 from wingrom.aero.flutter import flutter
 from wingrom.experiments import suppression as S
+from wingrom.lti.system import StateSpace
 from wingrom.metrics import rms
+from wingrom.reduction.api import reduce
 from wingrom.study.config import SuppressionConfig
 from wingrom.suppression.analysis import gust_response, margins, spectral_radius
-from wingrom.suppression.design import lead, lqg
+from wingrom.suppression.design import (
+    OutputWeight,
+    frequency_weighted,
+    lead,
+    lqg,
+    shaped_lqg,
+)
 from wingrom.suppression.schedule import common_basis, project
 
 #: Unshaped: the root bending weighted as it is, no high-pass on the flap command.
@@ -60,7 +68,33 @@ ALLEVIATION = (
     ("flap weight 1e3", dict(alleviation_effort_weight=1e3)),
     ("reduced order 8", dict(order=8)),
     ("reduced order 16", dict(order=16)),
+    # the gust as the Dryden filter's state in the design model (LQR feedforward on it)
+    ("Dryden gust model, high-pass 3 Hz, 3e6", dict(dryden=3e6)),
+    ("Dryden gust model, high-pass 3 Hz, 4e6", dict(dryden=4e6)),
 )
+
+
+def _dryden_alleviation(cfg, plants, V: float, highpass: float):
+    """The retained design with the Dryden filter between white noise and the ROM's gust."""
+    g = plants(V)
+    npx = g.meta["n_pixels"]
+    rom = reduce(g.select(outputs=[*g.output_names[:npx], "root_bending"]), cfg.order, "mflmr",
+                 band=cfg.band_rad())  # fmt: skip
+    f = gust.dryden_filter(V, cfg.gust_sigma, cfg.gust_length)
+    bw, dw = rom.B[:, 1:2], rom.D[:, 1:2]
+    A = np.block([[rom.A, bw @ f.C], [np.zeros((f.n, rom.n)), f.A]])
+    B = np.block([[rom.B[:, :1], bw @ f.D], [np.zeros((f.n, 1)), f.B]])
+    C, D = np.hstack([rom.C, dw @ f.C]), np.hstack([rom.D[:, :1], dw @ f.D])
+    aug = StateSpace(A, B, C, D, input_names=[rom.input_names[0], "white_noise"],
+                     output_names=rom.output_names)  # fmt: skip
+    w = OutputWeight("root_bending", cfg.alleviation_weight, corner_hz=cfg.alleviation_corner_hz)
+    return shaped_lqg(frequency_weighted(aug, npx, [w]), 1.0 / cfg.frame_rate,
+                      highpass_weight=highpass, highpass_hz=3.0, state_weight=0.0,
+                      effort_weight=cfg.alleviation_effort_weight, performance_weight=1.0,
+                      n_measured=npx, noise_px=cfg.noise_px,
+                      recovery=cfg.alleviation_recovery)  # fmt: skip
+
+
 #: Flutter designs: name and the changes to the retained one (``pole``: of its lead).
 FLUTTER = (
     ("retained", None),
@@ -134,8 +168,11 @@ def _alleviation_rows(cfg, plants, vf: float, act, factors) -> None:
                            L=cfg.gust_length)  # fmt: skip
         ol = rms(gust_response(plants(V), None, w[:, 0], ["root_bending"])["root_bending"])
         for name, change in ALLEVIATION:
-            c = dataclasses.replace(cfg, **change)
-            k = S._alleviation(c, plants, round(cfg.alleviation_factor * vf, 6))
+            Vd = round(cfg.alleviation_factor * vf, 6)
+            if "dryden" in change:
+                k = _dryden_alleviation(cfg, plants, Vd, change["dryden"])
+            else:
+                k = S._alleviation(dataclasses.replace(cfg, **change), plants, Vd)
             cl = gust_response(plants(V), k, w[:, 0], ["root_bending"], noise_px=cfg.noise_px)
             m5, m = margins(plants(V5), k), margins(plants(V), k)
             rho = [spectral_radius(plants(x), k) for x in (V5, V, V9)]
