@@ -18,7 +18,7 @@ Examples
 """
 
 from .analysis import Margins
-from .design import Controller, lead, lqg
+from .design import Controller, OutputWeight, frequency_weighted, lead, lqg, shaped_lqg
 from .ekf import PerspectiveController, PerspectivePixels
 from .export import DiscreteMap
 from .schedule import InterpolatedSchedule
@@ -28,8 +28,11 @@ __all__ = [
     "DiscreteMap",
     "InterpolatedSchedule",
     "Margins",
+    "OutputWeight",
     "PerspectiveController",
     "PerspectivePixels",
+    "frequency_weighted",
     "lead",
     "lqg",
+    "shaped_lqg",
 ]
