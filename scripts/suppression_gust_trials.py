@@ -5,12 +5,13 @@ the closed-loop spectral radius and the peak flap deflection and rate over the s
 CS-25.341(a) gusts of ``wingrom suppress`` (``cs25_gusts``): with the 0.1 px pixel noise,
 without it, and the noise alone (no gust). Designs:
 
-* the gust-alleviation LQG designed at 0.8 x, checked at 0.5 x and at the factors asked for
-  below the switch (margins, closed-loop radius also at 0.9 x, peaks at both speeds, root-bending
-  RMS under the Dryden gust): the retained frequency-shaped design (root bending weighted
-  through a low-pass, the flap command through a high-pass) and variants of its weights, and
-  the unshaped LQG before it. Its gusts have the consistent amplitude ``_u_ds``: a fixed
-  velocity scale V_C,model / 130 m/s and CS-25.341(a)(5)(ii)'s U_ref halved from V_C to V_D;
+* the gust-alleviation LQG designed at 0.8 x, checked at 0.5 x, at the factors asked for
+  below the switch and just below the switch (margins, closed-loop radius also at 0.9 x,
+  peaks, root-bending RMS under the Dryden gust over the config's record and stationary):
+  the retained frequency-shaped design (root bending weighted through a low-pass, the flap
+  command through a high-pass), variants of its weights, and the unshaped LQG before it.
+  Its gusts have the consistent amplitude ``_u_ds``: a fixed velocity scale
+  V_C,model / 130 m/s and CS-25.341(a)(5)(ii)'s U_ref halved from V_C to V_D;
 * the flutter LQG/LTR of the interpolated schedule's basis at 1.1 and 1.2 x: the retained
   weights with and without the lead, the LQR flap weight raised towards the minimum-energy
   limit, a slower Kalman predictor, first-order roll-offs on the command, the flap rate
@@ -25,15 +26,17 @@ import argparse
 import dataclasses
 
 import numpy as np
+import scipy.linalg as sla
 
 from wingrom.aero import gust
 from wingrom.aero.flutter import flutter
 from wingrom.experiments import suppression as S
+from wingrom.lti.simulate import discretize
 from wingrom.lti.system import StateSpace
 from wingrom.metrics import rms
 from wingrom.reduction.api import reduce
 from wingrom.study.config import SuppressionConfig
-from wingrom.suppression.analysis import gust_response, margins, spectral_radius
+from wingrom.suppression.analysis import closed_loop, gust_response, margins, spectral_radius
 from wingrom.suppression.design import (
     OutputWeight,
     frequency_weighted,
@@ -151,15 +154,45 @@ def _alleviation_peaks(cfg, plants, V, k, vf) -> tuple[float, ...]:
     return (*with_n, *without, *(float(np.max(np.abs(r[n]))) for n in names))
 
 
+def _stationary_rms(cfg, plants, V: float, k) -> float:
+    """RMS root bending under stationary Dryden turbulence (and the pixel noise with ``k``).
+
+    The record-free value: the discrete Lyapunov covariance of the loop driven by the
+    Dryden filter sampled exactly at the frame (Van Loan), as ``gust.dryden`` samples it.
+    """
+    g, dt = plants(V), 1.0 / cfg.frame_rate
+    f = gust.dryden_filter(V, cfg.gust_sigma, cfg.gust_length)
+    n = f.n
+    M = np.zeros((2 * n, 2 * n))
+    M[:n, :n], M[:n, n:], M[n:, n:] = -f.A, f.B @ f.B.T, f.A.T
+    E = sla.expm(M * dt)
+    Af = E[n:, n:].T
+    Qf = Af @ E[:n, n:]
+    if k is None:
+        Ad, Bd = discretize(g, dt)
+        Acl, Bw, Bv = Ad, Bd[:, 1:], np.zeros((g.n, 0))
+    else:
+        Acl, Bw, Bv = closed_loop(g, k)
+    N = Acl.shape[0]
+    A = np.block([[Acl, Bw @ f.C], [np.zeros((n, N)), Af]])
+    Q = np.zeros((N + n, N + n))
+    Q[:N, :N] = cfg.noise_px**2 * Bv @ Bv.T
+    Q[N:, N:] = 0.5 * (Qf + Qf.T)
+    P = sla.solve_discrete_lyapunov(A, Q)
+    i = g.output_names.index("root_bending")
+    c = np.concatenate([g.C[i], np.zeros(N - g.n), g.D[i, 1] * f.C[0]])
+    return float(np.sqrt(c @ P @ c))
+
+
 def _alleviation_rows(cfg, plants, vf: float, act, factors) -> None:
     """Rows per alleviation design: its peaks at each of ``factors``, at 0.5 x and just below
     the switch (``held``: the fraction of the gust within both limits there, with the noise)."""
     print(
         "\n| design | at | gain margin 0.5 x / here | phase margin 0.5 x / here "
         "| abs(z) 0.5 / here / 0.9 x | peak rad / rad/s | without noise | noise alone "
-        "| held | Dryden root-bending RMS |"
+        "| held | Dryden root-bending RMS, 10 s record | stationary |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     V5, V9 = round(0.5 * vf, 6), round(0.9 * vf, 6)
     top = round((cfg.switch_factor - 1e-4) * vf, 6)  # the fastest airspeed it flies at
     for f in factors:
@@ -167,6 +200,7 @@ def _alleviation_rows(cfg, plants, vf: float, act, factors) -> None:
         _, w = gust.dryden(V, cfg.duration, cfg.frame_rate, sigma=cfg.gust_sigma,
                            L=cfg.gust_length)  # fmt: skip
         ol = rms(gust_response(plants(V), None, w[:, 0], ["root_bending"])["root_bending"])
+        ol_inf = _stationary_rms(cfg, plants, V, None)
         for name, change in ALLEVIATION:
             Vd = round(cfg.alleviation_factor * vf, 6)
             if "dryden" in change:
@@ -176,6 +210,7 @@ def _alleviation_rows(cfg, plants, vf: float, act, factors) -> None:
             cl = gust_response(plants(V), k, w[:, 0], ["root_bending"], noise_px=cfg.noise_px)
             m5, m = margins(plants(V5), k), margins(plants(V), k)
             rho = [spectral_radius(plants(x), k) for x in (V5, V, V9)]
+            inf = 100 * (_stationary_rms(cfg, plants, V, k) / ol_inf - 1)
             for x in dict.fromkeys((V, V5, top)):
                 d, r, d0, r0, dn, rn = _alleviation_peaks(cfg, plants, x, k, vf)
                 held = min(act.max_deflection / d, act.max_rate / r)
@@ -184,7 +219,8 @@ def _alleviation_rows(cfg, plants, vf: float, act, factors) -> None:
                     f"| {m5.phase_deg:.1f} / {m.phase_deg:.1f} deg "
                     f"| {rho[0]:.6f} / {rho[1]:.6f} / {rho[2]:.6f} "
                     f"| {d:.3f} / {r:.2f} | {d0:.3f} / {r0:.2f} | {dn:.3f} / {rn:.2f} "
-                    f"| {100 * held:.0f} % | {100 * (rms(cl['root_bending']) / ol - 1):+.1f} % |",
+                    f"| {100 * held:.0f} % | {100 * (rms(cl['root_bending']) / ol - 1):+.1f} % "
+                    f"| {inf:+.1f} % |",
                     flush=True,
                 )
 
