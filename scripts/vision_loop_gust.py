@@ -27,6 +27,7 @@ from wingrom.aero import gust
 from wingrom.aero.flutter import flutter
 from wingrom.errors import WingromError
 from wingrom.estimation.camera import default_camera
+from wingrom.experiments import suppression as S
 from wingrom.experiments.tracking import appearance
 from wingrom.experiments.vision_loop import path_occluder, vision_response
 from wingrom.reduction.api import reduce
@@ -48,19 +49,8 @@ def _controllers(cfg, wing, cam, vf):
     flut = lqg(
         rom, dt, effort_weight=cfg.effort_weight, noise_px=cfg.noise_px, recovery=cfg.recovery
     )
-    g = camera_plant(wing, cfg.alleviation_factor * vf, cam, cfg.marker_nodes, zeta=cfg.zeta)
-    outs = [*g.output_names[:npx], "root_bending"]
-    rom = reduce(g.select(outputs=outs), cfg.order, "mflmr", band=band)
-    allev = lqg(
-        rom,
-        dt,
-        state_weight=0.0,
-        effort_weight=cfg.alleviation_effort_weight,
-        performance_weight=cfg.alleviation_weight,
-        n_measured=npx,
-        noise_px=cfg.noise_px,
-        recovery=cfg.alleviation_recovery,
-    )
+    # the gust-alleviation design of `wingrom suppress` itself
+    allev = S._alleviation(cfg, S._Plants(cfg), cfg.alleviation_factor * vf)
     return flut, allev
 
 
