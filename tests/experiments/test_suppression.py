@@ -217,9 +217,10 @@ def _measurements(plant, k, n_steps, seed=5):
     )
     Bw = np.vstack([M[:n, n:], np.zeros((k["A"].shape[0], m))])
     w = np.random.default_rng(seed).standard_normal((n_steps, m))
+    Cy = plant["C"][rows]  # read once: each item of an npz file is read from the archive
     z, ys = np.zeros(Acl.shape[0]), []
     for wk in w:
-        ys.append(plant["C"][rows] @ z[:n])
+        ys.append(Cy @ z[:n])
         z = Acl @ z + Bw @ wk
     return np.array(ys)
 
