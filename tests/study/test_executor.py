@@ -28,7 +28,8 @@ from wingrom.errors import ConfigError
 from wingrom.experiments import comparison
 from wingrom.study import config, executor, ledger, plan, tasks
 
-# 2 x 5 tasks of a 56-state wing: a few seconds of work, long enough to interrupt
+# 2 models x 5 methods of a 56-state wing in 16 tasks (setups and the full series besides):
+# a few seconds of work, enough tasks to interrupt between them
 TINY_TOML = """
 [wing]
 n_sections = 4
@@ -37,7 +38,7 @@ duration = 10.0
 extra_rates_hz = [400.0]
 [reduction]
 methods = ["bt", "mflmr", "modal", "pod", "irka"]
-orders = [2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30]
+orders = [2, 4, 6, 8, 10, 12, 14, 16]
 [report]
 paper_orders = [2, 4]
 """
