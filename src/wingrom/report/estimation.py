@@ -35,13 +35,9 @@ def estimation_figures(
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig
     >>> from pathlib import Path
-    >>> from wingrom.experiments.estimation import run_estimation
-    >>> cfg = StudyConfig(n_sections=2, camera_rate_hz=200.0, est_band_hz=(0.0, 100.0),
-    ...                   est_duration=2.0, est_order=8, speeds=(30.0, 40.0, 50.0))
+    >>> cfg, res = small_estimation()  # run_estimation of a 2-section wing, shared here
     >>> tmp = tempfile.TemporaryDirectory()
-    >>> res = run_estimation(cfg, tmp.name, progress=False)
     >>> [p.name for _, p in estimation_figures(res, Path(tmp.name), cfg)]
     ['est_tip.png', 'est_dropout.png', 'est_flutter.png']
 
@@ -176,19 +172,10 @@ def summary_lines(numbers: dict[str, Any]) -> list[str]:
 
     Examples
     --------
-    >>> import tempfile
-    >>> from wingrom.study import StudyConfig
-    >>> from pathlib import Path
-    >>> from wingrom.experiments.estimation import run_estimation
-    >>> cfg = StudyConfig(n_sections=2, camera_rate_hz=200.0, est_band_hz=(0.0, 100.0),
-    ...                   est_duration=2.0, est_order=8, speeds=(30.0, 40.0, 50.0))
-    >>> tmp = tempfile.TemporaryDirectory()
-    >>> res = run_estimation(cfg, tmp.name, progress=False)
+    >>> cfg, res = small_estimation()  # run_estimation of a 2-section wing, shared here
     >>> lines = summary_lines(res.numbers)
     >>> lines[0][:17], len(lines)
     ('Tip heave RMS 0.9', 7)
-
-    >>> tmp.cleanup()
     """
     e = numbers["rms_error_mm"]
     ref = numbers["flutter_reference"]
@@ -252,13 +239,8 @@ def write_estimation_report(res: EstimationResult, out: str | Path, cfg: StudyCo
     Examples
     --------
     >>> import tempfile
-    >>> from wingrom.study import StudyConfig
-    >>> from pathlib import Path
-    >>> from wingrom.experiments.estimation import run_estimation
-    >>> cfg = StudyConfig(n_sections=2, camera_rate_hz=200.0, est_band_hz=(0.0, 100.0),
-    ...                   est_duration=2.0, est_order=8, speeds=(30.0, 40.0, 50.0))
+    >>> cfg, res = small_estimation()  # run_estimation of a 2-section wing, shared here
     >>> tmp = tempfile.TemporaryDirectory()
-    >>> res = run_estimation(cfg, tmp.name, progress=False)
     >>> write_estimation_report(res, tmp.name, cfg).name, len(res.figures)
     ('estimation.md', 3)
 
