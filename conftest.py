@@ -3,9 +3,11 @@ small study, and ``small_estimation()``, one small estimation run.
 
 The report's Examples draw figures and tables from a study result; running a study in
 each of them would cost a study per Example, so they share one (a 2-section wing, one
-model, one method, one order, 1 s of response). The estimation report's Examples share
-``(cfg, result)`` of one :func:`~wingrom.experiments.estimation.run_estimation` the same
-way (a 2-section wing, 2 s records at 200 fps, three airspeeds).
+model, one method, one order, 1 s of response), run in this process: a local cluster
+would cost more than the study (where a study runs is tested in tests/study). The
+estimation report's Examples share ``(cfg, result)`` of one
+:func:`~wingrom.experiments.estimation.run_estimation` the same way (a 2-section wing,
+2 s records at 200 fps, three airspeeds).
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ def _shared_doctest_names(doctest_namespace: dict[str, Any], tmp_path_factory: A
             paper_orders=(2,),
             duration=1.0,
             extra_rates_hz=(),
-            jobs=1,
+            scheduler="none",
         )
         return run_study(cfg, tmp_path_factory.mktemp("small_study"), progress=False)
 
