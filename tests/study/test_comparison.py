@@ -23,13 +23,15 @@ from wingrom.study.models import excitation
 
 # Every method but balanced POD, whose 4800-per-second impulse snapshots of the 78-input wing
 # take ~20 s a model (it is tested against BT in test_projection and runs in `make demo`).
+# In this process: these tests read the study's rows and report; that a local or remote
+# cluster gives the same rows is tested in test_same_rows and test_executor.
 SMALL = config.StudyConfig(
     methods=tuple(m for m in config.StudyConfig().methods if m != "bpod"),
     duration=20.0,
     extra_rates_hz=(400.0,),
     orders=(1, 2, 4, 10),
     paper_orders=(2, 4, 10),
-    jobs=2,
+    scheduler="none",
 )
 
 
