@@ -155,11 +155,16 @@ def test_two_step_identification_recovers_modes(seed):
 
 
 def test_identification_error_matches_its_standard_deviation():
-    """On a slower system (10 / 24 Hz) the spread over seeds matches the delta-method sigma."""
+    """On a slower system (10 / 24 Hz) the spread over seeds matches the delta-method sigma.
+
+    The states come from the steady-state filter, the limit the time-varying one reaches
+    within the first seconds (test_time_varying_filter_converges_to_the_riccati_solution):
+    the identification and its sigma are under test here, not the filter's transient.
+    """
     errs = []
     for seed in range(8):
         m, z, _ = _data(_two_mode(), seed=seed)
-        xf = estimate.kalman_filter(m, z).x
+        xf = estimate.SteadyStateFilter(m).run(z)
         r, _ = estimate.identify(xf, m.dt, forgetting=1.0, every=xf.shape[0] - 1)
         md = estimate.modal_parameters(r.theta, m.dt, P=r.P, sigma2=r.sigma2)
         assert np.all(np.abs(md.frequency / [10.0, 24.0] - 1) < 0.05)
