@@ -90,10 +90,16 @@ def test_band_errors_are_exact_norms_of_the_error():
     rom = wr.StateSpace(sys.A[:2, :2], sys.B[:2], sys.C[:, :2])  # keep the 10 rad/s mode
     res = metrics.band_errors(sys, rom, (0.0, 30.0))
     # the error is exactly the 100 rad/s mode: its peak magnitude on each range by dense grid
+    # (C (jw I - A)^-1 B at every grid point by numpy's batched solves)
     err = wr.StateSpace(sys.A[2:, 2:], sys.B[2:], sys.C[:, 2:])
+
+    def grid_peak(w):
+        X = np.linalg.solve(1j * w[:, None, None] * np.eye(err.n) - err.A, err.B)
+        return np.abs(err.C @ X).max()
+
     w_in, w_out = np.linspace(0, 30, 30001), np.linspace(30, 200, 170001)
-    assert res["hinf_band"] == pytest.approx(np.abs(err.freqresp(w_in)).max(), rel=1e-6)
-    assert res["hinf_out"] == pytest.approx(np.abs(err.freqresp(w_out)).max(), rel=1e-6)
+    assert res["hinf_band"] == pytest.approx(grid_peak(w_in), rel=1e-6)
+    assert res["hinf_out"] == pytest.approx(grid_peak(w_out), rel=1e-6)
     assert res["h2"] == pytest.approx(wr.h2_norm(err), rel=1e-10)
     assert metrics.complement([(1.0, 2.0), (5.0, 6.0)]) == [(0.0, 1.0), (2.0, 5.0), (6.0, np.inf)]
     with pytest.raises(wr.UnstableSystemError, match="rom"):
