@@ -23,10 +23,15 @@ CFG = StudyConfig(
 )
 
 
-def _grid_error(sys, rom, band) -> float:
-    w = np.linspace(band[0], band[1], 20001)
-    num = np.linalg.norm((sys - rom).freqresp(w), axis=(0, 1)).max()  # one output: 2-norm
-    return num / np.linalg.norm(sys.freqresp(w), axis=(0, 1)).max()
+def _grid(band) -> np.ndarray:
+    return np.linspace(band[0], band[1], 20001)
+
+
+def _grid_error(G, rom, band) -> float:
+    """Band error of ``rom`` relative to the full response ``G`` on :func:`_grid`."""
+    w = _grid(band)
+    num = np.linalg.norm(G - rom.freqresp(w), axis=(0, 1)).max()  # one output: 2-norm
+    return num / np.linalg.norm(G, axis=(0, 1)).max()
 
 
 def test_order_needed_is_the_smallest_meeting_the_tolerance(tmp_path):
@@ -45,13 +50,14 @@ def test_order_needed_is_the_smallest_meeting_the_tolerance(tmp_path):
         r = int(row["order_needed"])
         sys = wing.state_space(row["airspeed"], 1.225, zeta=CFG.zeta, inputs=CFG.inputs)
         bal = reduction.Balancer(sys, "mflmr", band)
-        got = _grid_error(sys, bal.reduce(r, elimination="spa"), band)
+        G = sys.freqresp(_grid(band))  # the full model's response, once per airspeed
+        got = _grid_error(G, bal.reduce(r, elimination="spa"), band)
         # a dense grid agrees with the level-set norms (rtol 1e-6 each, numerator and
         # denominator) and the grid misses no peak by more than a few per cent
         assert got <= row["error_at_order_needed"] * (1 + 1e-5)
         assert row["error_at_order_needed"] <= min(got * 1.05, CFG.envelope_tolerance)
         if r > 1:
-            below = _grid_error(sys, bal.reduce(r - 1, elimination="spa"), band)
+            below = _grid_error(G, bal.reduce(r - 1, elimination="spa"), band)
             assert below > CFG.envelope_tolerance * 0.95
     assert (tmp_path / "envelope.csv").read_text().count("\n") == 1 + len(res.rows)
 
