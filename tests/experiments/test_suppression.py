@@ -271,9 +271,10 @@ def test_exported_schedule_compiles_and_reproduces_each_controller(run):
             getattr(so, f"{prefix}_reset")()
             y_buf, u_buf = (ctype * ny)(), (ctype * nu)()
             got = np.empty_like(ref)
+            step = getattr(so, f"{prefix}_step")
             for i, y in enumerate(ys):
-                y_buf[:] = [float(v) for v in y]
-                getattr(so, f"{prefix}_step")(y_buf, u_buf)
+                y_buf[:] = y.tolist()  # the doubles, as Python floats
+                step(y_buf, u_buf)
                 got[i] = u_buf[:]
             err = np.max(np.abs(got - target)) / scale
             assert err < rtol, (sub, prefix, err)
