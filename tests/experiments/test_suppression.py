@@ -229,9 +229,10 @@ def _measurements(plant, k, n_steps, seed=5):
     )
     Bw = np.vstack([M[:n, n:], np.zeros((k["A"].shape[0], m))])
     w = np.random.default_rng(seed).standard_normal((n_steps, m))
+    Cy = plant["C"][rows]  # read once: each item of an npz file is read from the archive
     z, ys = np.zeros(Acl.shape[0]), []
     for wk in w:
-        ys.append(plant["C"][rows] @ z[:n])
+        ys.append(Cy @ z[:n])
         z = Acl @ z + Bw @ wk
     return np.array(ys)
 
@@ -282,9 +283,10 @@ def test_exported_schedule_compiles_and_reproduces_each_controller(run):
             getattr(so, f"{prefix}_reset")()
             y_buf, u_buf = (ctype * ny)(), (ctype * nu)()
             got = np.empty_like(ref)
+            step = getattr(so, f"{prefix}_step")
             for i, y in enumerate(ys):
-                y_buf[:] = [float(v) for v in y]
-                getattr(so, f"{prefix}_step")(y_buf, u_buf)
+                y_buf[:] = y.tolist()  # the doubles, as Python floats
+                step(y_buf, u_buf)
                 got[i] = u_buf[:]
             err = np.max(np.abs(got - target)) / scale
             assert err < rtol, (sub, prefix, err)
