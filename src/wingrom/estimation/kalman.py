@@ -357,6 +357,10 @@ def kalman_filter(
     Ps = np.empty((N, n, n)) if store_covariance else None
     Pp = np.empty((N, n, n)) if store_covariance else None
     zc = z - model.z0
+    # LAPACK's Cholesky directly (one factorisation and one solve per frame, all right-hand
+    # sides at once), and each pattern of rows seen sliced once: most frames share one
+    potrf, potrs = sla.lapack.dpotrf, sla.lapack.dpotrs
+    rows: dict[bytes, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
     for k in range(N):
         xp[k] = x
         if store_covariance:
@@ -364,21 +368,30 @@ def kalman_filter(
         ok = ~np.isnan(zc[k])
         seen[k] = int(ok.sum())
         if seen[k]:
-            Hk = H[ok]
+            key = ok.tobytes()
+            if key not in rows:
+                if len(rows) > 512:
+                    rows.clear()
+                rows[key] = (H[ok], R[np.ix_(ok, ok)], np.ascontiguousarray(S[:, ok]))
+            Hk, Rk, Sk = rows[key]
             e = zc[k, ok] - Hk @ x
             PHt = P @ Hk.T
-            Sig = Hk @ PHt + R[np.ix_(ok, ok)]
-            cf = sla.cho_factor(Sig, check_finite=False)
-            w = sla.cho_solve(cf, e, check_finite=False)
+            Sig = Hk @ PHt + Rk
+            cf, info = potrf(Sig, lower=False, clean=False)
+            if info != 0:
+                raise EstimationError(
+                    f"z: the innovation covariance of frame {k} is not positive definite "
+                    "(R or Q not positive semi-definite, or the covariance lost symmetry)"
+                )
+            # Sig^-1 [e, P H^T^T, S^T]: K_f = P H^T Sig^-1, K = Ad K_f + S Sig^-1
+            sol, _ = potrs(cf, np.column_stack([e, PHt.T, Sk.T]), lower=False)
+            w, Kf, Ks = sol[:, 0], sol[:, 1 : n + 1].T, sol[:, n + 1 :].T
             nis[k] = float(e @ w)
             xf = x + PHt @ w
-            # K_f = P H^T Sig^-1; predictor gain K = Ad K_f + S Sig^-1
-            Kf = sla.cho_solve(cf, PHt.T, check_finite=False).T
             Pf = P - Kf @ PHt.T
-            x = Ad @ xf + S[:, ok] @ w
-            Ks = sla.cho_solve(cf, S[:, ok].T, check_finite=False).T
-            AKf = Ad @ Kf
-            P = Ad @ Pf @ Ad.T + Q - Ks @ S[:, ok].T - AKf @ S[:, ok].T - (AKf @ S[:, ok].T).T
+            x = Ad @ xf + Sk @ w
+            AKfS = (Ad @ Kf) @ Sk.T
+            P = Ad @ Pf @ Ad.T + Q - Ks @ Sk.T - AKfS - AKfS.T
         else:
             xf, Pf = x, P
             x = Ad @ xf
