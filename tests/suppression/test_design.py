@@ -127,6 +127,9 @@ def test_lead_settings_are_checked(tmp_path):
          "schedule_lead_zero"),
         ("schedule_lead_pole = [0.0]", "schedule_lead_pole"),
         ("schedule_lead_gain = []", "schedule_lead_gain"),
+        ("schedule_noise_px = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.3, -0.33, 0.1, 0.1, 0.1]",
+         "schedule_noise_px"),
+        ("schedule_noise_px = [0.1, 0.3]", "schedule_noise_px"),
     ):  # fmt: skip
         f.write_text(f"[suppression]\n{text}\n")
         with pytest.raises(ConfigError, match=rf"\[suppression\] {key}:"):

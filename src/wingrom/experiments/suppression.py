@@ -289,39 +289,49 @@ def _pixels(g: Any) -> Any:
     return g.select(outputs=list(g.output_names[: g.meta["n_pixels"]]))
 
 
-def _interpolated(
-    cfg: SuppressionConfig, plants: _Plants, vf: float, sweep: np.ndarray
-) -> tuple[InterpolatedSchedule, dict[str, Any]]:
-    """The flutter design at every ``schedule_factors`` speed in one basis, interpolated."""
-    n = plants(vf).n
+def _schedule_settings(cfg: SuppressionConfig) -> dict[str, list[Any]]:
+    """The per-speed settings of the flutter schedule (a single setting repeated)."""
     nf = len(cfg.schedule_factors)
-    recovery = cfg.schedule_recovery or (cfg.recovery,) * nf
-    effort = cfg.schedule_effort_weight or (cfg.effort_weight,) * nf
-
-    leads = (
-        list(
-            zip(cfg.schedule_lead_gain, cfg.schedule_lead_zero, cfg.schedule_lead_pole, strict=True)
-        )
-        or [None] * nf
+    leads = list(
+        zip(cfg.schedule_lead_gain, cfg.schedule_lead_zero, cfg.schedule_lead_pole, strict=True)
+    )
+    return dict(
+        recovery=list(cfg.schedule_recovery or (cfg.recovery,) * nf),
+        effort=list(cfg.schedule_effort_weight or (cfg.effort_weight,) * nf),
+        noise=list(cfg.schedule_noise_px or (cfg.noise_px,) * nf),
+        lead=leads or [None] * nf,
     )
 
-    def design(rom: Any, recovery: float, effort: float, filt: Any) -> Controller:
+
+def _flutter_schedule(cfg: SuppressionConfig, plants: _Plants, vf: float) -> InterpolatedSchedule:
+    """The flutter LQG/LTR at every ``schedule_factors`` speed in one basis, interpolated.
+
+    Per speed: loop-transfer recovery, LQR flap weight, the Kalman predictor's design
+    pixel noise and the lead on the command (all designs share one state layout, so
+    their realisations interpolate).
+    """
+    n = plants(vf).n
+    per = _schedule_settings(cfg)
+
+    def design(rom: Any, recovery: float, effort: float, noise: float, filt: Any) -> Controller:
         k = lqg(
             rom,
             1.0 / cfg.frame_rate,
             effort_weight=effort,
-            noise_px=cfg.noise_px,
+            noise_px=noise,
             recovery=recovery,
             max_order=n,
         )
         return k if filt is None else lead(k, *filt)
 
     designs = [
-        functools.partial(design, recovery=r, effort=e, filt=f)
-        for r, e, f in zip(recovery, effort, leads, strict=True)
+        functools.partial(design, recovery=r, effort=e, noise=v, filt=f)
+        for r, e, v, f in zip(
+            per["recovery"], per["effort"], per["noise"], per["lead"], strict=True
+        )
     ]
     speeds = np.round(np.asarray(cfg.schedule_factors, float) * vf, 6)
-    sched = interpolated_schedule(
+    return interpolated_schedule(
         lambda V: _pixels(plants(V)),
         speeds,
         cfg.schedule_reference * vf,
@@ -329,6 +339,15 @@ def _interpolated(
         cfg.band_rad(),
         designs,
     )
+
+
+def _interpolated(
+    cfg: SuppressionConfig, plants: _Plants, vf: float, sweep: np.ndarray
+) -> tuple[InterpolatedSchedule, dict[str, Any]]:
+    """The flutter design at every ``schedule_factors`` speed in one basis, interpolated."""
+    per = _schedule_settings(cfg)
+    sched = _flutter_schedule(cfg, plants, vf)
+    speeds = sched.speeds
     inside = sweep[(sweep >= speeds[0]) & (sweep <= speeds[-1])]
     radius = [spectral_radius(plants(V), sched(V)) for V in inside]
     v_cl = instability_speed(lambda V: spectral_radius(plants(V), sched(V)), inside)
@@ -340,9 +359,10 @@ def _interpolated(
     r = gust_response(plants(V), sched(V), w[:, 0], names, noise_px=cfg.noise_px)
     return sched, dict(
         order=cfg.schedule_order,
-        recovery=list(recovery),
-        effort_weight=list(effort),
-        lead=[None if f is None else list(f) for f in leads],
+        recovery=per["recovery"],
+        effort_weight=per["effort"],
+        noise_px=per["noise"],
+        lead=[None if f is None else list(f) for f in per["lead"]],
         basis_speed=cfg.schedule_reference * vf,
         design_speeds=[float(v) for v in speeds],
         sweep_speeds=[float(v) for v in inside],

@@ -583,28 +583,34 @@ class SuppressionConfig(_Section):
         "its design airspeeds / flutter speed (covering the sweep 0.5-1.5)",
     )
     schedule_recovery: tuple[float, ...] = _key(
-        (0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 3.0, 3.0, 0.3, 0.3, 0.3),
+        (0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 3.0, 0.3, 0.3, 0.3),
         "loop-transfer recovery per schedule_factors speed (empty: recovery everywhere)",
         may_be_empty=True,
     )
     schedule_effort_weight: tuple[float, ...] = _key(
-        (2e6, 2e6, 2e6, 2e6, 2e6, 2e6, 2e6, 1e7, 2e6, 2e6, 2e6),
+        (2e6, 2e6, 2e6, 2e6, 2e6, 5e6, 2.4e6, 1.4e7, 2e6, 2e6, 2e6),
         "LQR flap weight per schedule_factors speed (empty: effort_weight everywhere)",
         may_be_empty=True,
     )
+    schedule_noise_px: tuple[float, ...] = _key(
+        (0.1, 0.1, 0.1, 0.1, 0.1, 0.35, 0.3, 0.33, 0.1, 0.1, 0.1),
+        "pixel-noise std of the Kalman predictor's design per schedule_factors speed, px "
+        "(a slower predictor above noise_px; empty: noise_px everywhere)",
+        may_be_empty=True,
+    )
     schedule_lead_gain: tuple[float, ...] = _key(
-        (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.73, 1.0, 1.0, 1.0),
+        (1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.54, 1.0, 1.0, 1.0),
         "gain of the lead F = g (z - zero) / (z - pole) on the command, per schedule_factors "
         "speed (empty: no lead)",
         may_be_empty=True,
     )
     schedule_lead_zero: tuple[float, ...] = _key(
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -0.094, 0.0, 0.0, 0.0),
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -0.15, 0.0, 0.0, 0.0),
         "zero of that lead per schedule_factors speed, in (-1, 1) (zero = pole: none)",
         may_be_empty=True,
     )
     schedule_lead_pole: tuple[float, ...] = _key(
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -0.55, 0.0, 0.0, 0.0),
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -0.27, 0.0, 0.0, 0.0),
         "pole of that lead per schedule_factors speed, in (-1, 1)",
         may_be_empty=True,
     )
@@ -697,7 +703,8 @@ class SuppressionConfig(_Section):
                 "together or all left empty",
                 source,
             )
-        for key in ("schedule_recovery", "schedule_effort_weight", *lead_keys):
+        per_speed = ("schedule_recovery", "schedule_effort_weight", "schedule_noise_px")
+        for key in (*per_speed, *lead_keys):
             per = getattr(self, key)
             if per and len(per) != len(self.schedule_factors):
                 raise self._bad(
