@@ -38,6 +38,7 @@ from wingrom.aero.flutter import flutter
 from wingrom.experiments import suppression as S
 from wingrom.lti.simulate import discretize
 from wingrom.study.config import SuppressionConfig
+from wingrom.suppression.analysis import _dfreq as _freq
 from wingrom.suppression.analysis import closed_loop, gust_response, margins, spectral_radius
 from wingrom.suppression.design import Controller, lead, lqg
 from wingrom.suppression.schedule import common_basis, project
@@ -277,8 +278,17 @@ def _clairvoyant(loop: _Loop, f: float) -> None:
           + ", ".join(out), flush=True)  # fmt: skip
 
 
-def _youla(loop: _Loop, f: float, taps: int = 40) -> None:
-    """Noiseless optimum of LQG/LTR (full order) + an FIR Youla parameter on its innovations."""
+def _youla(loop: _Loop, f: float, taps: int, noise_rate: float | None, s_max: float | None) -> None:
+    """Full-order LQG/LTR + an FIR Youla parameter on its innovations, by linear programme.
+
+    The observer (on the full plant) sees the whole command, so its innovation ``e`` does not
+    depend on the added command ``v_k = sum_t Q_t e_(k-t)`` (``t = 1..taps``: one frame of
+    delay kept) and every closed-loop map is affine in ``Q``. Minimised: the peak flap rate
+    (and deflection / 0.262 x 6.98) over the six gusts; with ``noise_rate`` the rate driven
+    by 1500 frames of the 0.1 px noise (seed 1, not the evaluation's seed 0) is kept below
+    it, with ``s_max`` the input sensitivity ``abs(1 / (1 + L))`` on 300 frequencies from 2 Hz
+    (a 16-gon). The controller is then realised and measured like every other row.
+    """
     V = loop.V(f)
     g = loop.plants(V)
     gp = S._pixels(g)
@@ -302,35 +312,68 @@ def _youla(loop: _Loop, f: float, taps: int = 40) -> None:
             out[t], x = C @ x, Acl @ x + B @ u[t]
         return out
 
-    ws = loop.gusts(V)
-    Nmax = max(w.size for w in ws)
-    hv = sim(Bv, np.r_[[[1.0]], np.zeros((Nmax - 1, 1))], Cr)
-    G, b = [], []
-    for w in ws:
-        N = w.size
-        r0 = sim(Bwc, w[:, None], Cr)
-        e = sim(Bwc, w[:, None], Ce) + w[:, None] @ Dy.T
+    def affine(B: np.ndarray, d: np.ndarray, D: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(defl, rate) without Q and its coefficients in Q, for the input sequence d."""
+        N = d.shape[0]
+        hv = sim(Bv, np.r_[[[1.0]], np.zeros((N - 1, 1))], Cr)
+        e = sim(B, d, Ce) + d @ D.T
         Gj = np.zeros((N, 2, taps * p))
         for i in range(p):
-            c = np.array([np.convolve(e[:, i], hv[:N, m])[:N] for m in range(2)]).T
+            c = np.array([np.convolve(e[:, i], hv[:, m])[:N] for m in range(2)]).T
             for tau in range(taps):  # v_k uses innovations up to frame k - 1
                 Gj[tau + 1 :, :, tau * p + i] = c[: N - tau - 1]
-        G.append(Gj)
-        b.append(r0)
-    G, b = np.concatenate(G), np.concatenate(b)
+        return sim(B, d, Cr), Gj
+
+    nv = taps * p
     sc = np.array([LIMITS[0] / LIMITS[1], 1.0])
     rows, rhs = [], []
-    for m in range(2):
-        for s in (1.0, -1.0):
-            rows.append(np.hstack([s * G[:, m], -sc[m] * np.ones((G.shape[0], 1))]))
-            rhs.append(-s * b[:, m])
-    nv = taps * p
+    for w in loop.gusts(V):
+        b, G = affine(Bwc, w[:, None], Dy)
+        for m in range(2):
+            for sg in (1.0, -1.0):
+                rows.append(np.hstack([sg * G[:, m], -sc[m] * np.ones((G.shape[0], 1))]))
+                rhs.append(-sg * b[:, m])
+    if noise_rate is not None:
+        v = loop.cfg.noise_px * np.random.default_rng(1).standard_normal((1500, p))
+        b, G = affine(np.vstack([np.zeros((n, p)), L]), v, np.eye(p))
+        for sg in (1.0, -1.0):
+            rows.append(np.hstack([sg * G[:, 1], np.zeros((G.shape[0], 1))]))
+            rhs.append(noise_rate - sg * b[:, 1])
+    if s_max is not None:
+        wg = np.linspace(2 * np.pi * 2, np.pi / loop.dt * 0.98, 300)
+        zg = np.exp(1j * wg * loop.dt)
+        Bd_, Cu = np.vstack([Bu, np.zeros((n, 1))]), np.hstack([np.zeros((1, n)), -K])
+        S0 = 1 + _freq(Acl, Bd_, Cu, zg)[:, 0, 0]
+        Tvu = _freq(Acl, Bv, Cu, zg)[:, 0, 0] + 1.0
+        Tde = _freq(Acl, Bd_, Ce, zg)[:, :, 0]
+        coef = np.hstack([(Tvu * zg ** -(t + 1))[:, None] * Tde for t in range(taps)])
+        for th in np.arange(16) * np.pi / 8:
+            rot = np.exp(-1j * th)
+            rows.append(np.hstack([(rot * coef).real, np.zeros((zg.size, 1))]))
+            rhs.append(s_max * np.cos(np.pi / 16) - (rot * S0).real)
     res = so.linprog(np.r_[np.zeros(nv), 1.0], A_ub=np.vstack(rows), b_ub=np.concatenate(rhs),
                      bounds=[(-1e3, 1e3)] * nv + [(0, None)], method="highs")  # fmt: skip
-    q = res.x[:nv]
-    print(f"{f:g} x: LQG/LTR (full order) + FIR Youla parameter, {taps} taps, noiseless "
-          f"linear-programme optimum: peak rate {res.fun:.2f} rad/s (base design "
-          f"{np.abs(b[:, 1]).max():.2f}), largest coefficient {np.abs(q).max():.0f}")  # fmt: skip
+    q = res.x[:nv].reshape(1, nv)
+    # realised: [xh, the innovations of the last taps frames]; u = -K xh + Q d
+    Ac = np.zeros((n + nv, n + nv))
+    Bc = np.zeros((n + nv, p))
+    Ac[:n, :n], Ac[:n, n:], Bc[:n] = Ad - Bu @ K - L @ H, Bu @ q, L
+    Ac[n : n + p, :n], Bc[n : n + p] = -H, np.eye(p)
+    for t in range(1, taps):
+        Ac[n + p * t : n + p * (t + 1), n + p * (t - 1) : n + p * t] = np.eye(p)
+    k = Controller(Ac, Bc, np.hstack([-K, q]), np.zeros((1, p)), loop.dt, k0.input_names,
+                   k0.output_names, None)  # fmt: skip
+    what = ", ".join(
+        x
+        for x in (
+            f"{taps} taps",
+            "noiseless" if noise_rate is None else f"noise rate <= {noise_rate:g} (seed 1)",
+            "" if s_max is None else f"abs(S_i) <= {s_max:g}",
+        )
+        if x
+    )
+    loop.row(f, f"full-order LQG/LTR + FIR Youla ({what}; LP optimum {res.fun:.2f}, "
+             f"largest coefficient {np.abs(q).max():.0f})", k)  # fmt: skip
 
 
 def _tune(loop: _Loop, f: float, cfg: SuppressionConfig) -> None:
@@ -390,11 +433,12 @@ def _main() -> None:
             if vf_ == f:
                 loop.row(f, name, loop.design(f, rec, eff, noise, filt))
         _state_feedback(loop, f)
-    for f in FACTORS:
+    for f in FACTORS[1:]:  # at 1.0 x the open loop is not unstable
         _clairvoyant(loop, f)
     if args.youla:
         for f in (1.1, 1.2):
-            _youla(loop, f)
+            _youla(loop, f, 40, None, None)
+            _youla(loop, f, 40, 1.0, 1.6)
     print("\nretained interpolated schedule over the sweep (FULL plant):")
     print("| V / V_f | abs(z) | gain margin | phase margin |")
     print("|---|---|---|---|")

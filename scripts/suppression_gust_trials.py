@@ -123,7 +123,7 @@ def _main() -> None:
         base = dict(
             recovery=cfg.schedule_recovery[i],
             effort=cfg.schedule_effort_weight[i],
-            noise=cfg.noise_px,
+            noise=cfg.schedule_noise_px[i] if cfg.schedule_noise_px else cfg.noise_px,
             filt=(cfg.schedule_lead_gain[i], cfg.schedule_lead_zero[i], cfg.schedule_lead_pole[i]),
             rate=0.0,
         )

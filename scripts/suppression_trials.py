@@ -123,7 +123,8 @@ def _main() -> None:
     W, T = common_basis(_pixels(plants(cfg.schedule_reference * vf)), cfg.schedule_order,
                         cfg.band_rad())  # fmt: skip
     rom = project(_pixels(full), W, T)
-    k = lqg(rom, dt, effort_weight=cfg.schedule_effort_weight[i], noise_px=cfg.noise_px,
+    noise = cfg.schedule_noise_px[i] if cfg.schedule_noise_px else cfg.noise_px
+    k = lqg(rom, dt, effort_weight=cfg.schedule_effort_weight[i], noise_px=noise,
             recovery=cfg.schedule_recovery[i], max_order=full.n)  # fmt: skip
     filt = (cfg.schedule_lead_gain[i], cfg.schedule_lead_zero[i], cfg.schedule_lead_pole[i])
     rows = [("LQG/LTR", k), (f"LQG/LTR + lead {filt}", lead(k, *filt))]
