@@ -278,16 +278,17 @@ def _clairvoyant(loop: _Loop, f: float) -> None:
           + ", ".join(out), flush=True)  # fmt: skip
 
 
-def _youla(loop: _Loop, f: float, taps: int, noise_rate: float | None, s_max: float | None) -> None:
+def _youla(loop: _Loop, f: float, taps: int, noise_rate: float | None, s_max: bool) -> None:
     """Full-order LQG/LTR + an FIR Youla parameter on its innovations, by linear programme.
 
     The observer (on the full plant) sees the whole command, so its innovation ``e`` does not
     depend on the added command ``v_k = sum_t Q_t e_(k-t)`` (``t = 1..taps``: one frame of
     delay kept) and every closed-loop map is affine in ``Q``. Minimised: the peak flap rate
     (and deflection / 0.262 x 6.98) over the six gusts; with ``noise_rate`` the rate driven
-    by 1500 frames of the 0.1 px noise (seed 1, not the evaluation's seed 0) is kept below
-    it, with ``s_max`` the input sensitivity ``abs(1 / (1 + L))`` on 300 frequencies from 2 Hz
-    (a 16-gon). The controller is then realised and measured like every other row.
+    by 3000 frames of the 0.1 px noise (seed 1, not the evaluation's seed 0) is kept below
+    it, with ``s_max`` the input sensitivity ``S_i = 1 / (1 + L)`` within the disk that keeps
+    6 dB and 45 deg on 300 frequencies from 2 Hz (a 16-gon). The controller is then
+    realised and measured like every other row.
     """
     V = loop.V(f)
     g = loop.plants(V)
@@ -334,12 +335,15 @@ def _youla(loop: _Loop, f: float, taps: int, noise_rate: float | None, s_max: fl
                 rows.append(np.hstack([sg * G[:, m], -sc[m] * np.ones((G.shape[0], 1))]))
                 rhs.append(-sg * b[:, m])
     if noise_rate is not None:
-        v = loop.cfg.noise_px * np.random.default_rng(1).standard_normal((1500, p))
+        v = loop.cfg.noise_px * np.random.default_rng(1).standard_normal((3000, p))
         b, G = affine(np.vstack([np.zeros((n, p)), L]), v, np.eye(p))
         for sg in (1.0, -1.0):
             rows.append(np.hstack([sg * G[:, 1], np.zeros((G.shape[0], 1))]))
             rhs.append(noise_rate - sg * b[:, 1])
-    if s_max is not None:
+    if s_max:
+        # abs(S_i - c) <= r, c = 0.125, r = 1.125: the loop L stays outside the disk of
+        # centre -1.1, radius 0.9, which holds [-2, -0.2] and the unit arc within 45 deg of
+        # -1, so the gain margin is at least 6 dB and the phase margin 45 deg
         wg = np.linspace(2 * np.pi * 2, np.pi / loop.dt * 0.98, 300)
         zg = np.exp(1j * wg * loop.dt)
         Bd_, Cu = np.vstack([Bu, np.zeros((n, 1))]), np.hstack([np.zeros((1, n)), -K])
@@ -350,7 +354,7 @@ def _youla(loop: _Loop, f: float, taps: int, noise_rate: float | None, s_max: fl
         for th in np.arange(16) * np.pi / 8:
             rot = np.exp(-1j * th)
             rows.append(np.hstack([(rot * coef).real, np.zeros((zg.size, 1))]))
-            rhs.append(s_max * np.cos(np.pi / 16) - (rot * S0).real)
+            rhs.append(1.125 * np.cos(np.pi / 16) - (rot * (S0 - 0.125)).real)
     res = so.linprog(np.r_[np.zeros(nv), 1.0], A_ub=np.vstack(rows), b_ub=np.concatenate(rhs),
                      bounds=[(-1e3, 1e3)] * nv + [(0, None)], method="highs")  # fmt: skip
     q = res.x[:nv].reshape(1, nv)
@@ -368,7 +372,7 @@ def _youla(loop: _Loop, f: float, taps: int, noise_rate: float | None, s_max: fl
         for x in (
             f"{taps} taps",
             "noiseless" if noise_rate is None else f"noise rate <= {noise_rate:g} (seed 1)",
-            "" if s_max is None else f"abs(S_i) <= {s_max:g}",
+            "abs(S_i - 0.125) <= 1.125 (6 dB, 45 deg)" if s_max else "",
         )
         if x
     )
@@ -437,8 +441,8 @@ def _main() -> None:
         _clairvoyant(loop, f)
     if args.youla:
         for f in (1.1, 1.2):
-            _youla(loop, f, 40, None, None)
-            _youla(loop, f, 40, 1.0, 1.6)
+            _youla(loop, f, 40, None, False)
+            _youla(loop, f, 40, 1.0, True)
     print("\nretained interpolated schedule over the sweep (FULL plant):")
     print("| V / V_f | abs(z) | gain margin | phase margin |")
     print("|---|---|---|---|")
@@ -453,8 +457,10 @@ def _main() -> None:
     k = retained(V)
     w = loop.gusts(V)[2]
     r = gust_response(loop.plants(V), k, w, ["flap_rate"], noise_px=cfg.noise_px)
+    loop.gusts = lambda V, w=w: (w,)  # the vectorised run of this one gust
+    mine = loop.peaks(V, k)[0][1]
     print(f"check: gust_response at 1.2 x, H = 40 m, with noise: peak rate "
-          f"{np.max(np.abs(r['flap_rate'])):.4f} rad/s")  # fmt: skip
+          f"{np.max(np.abs(r['flap_rate'])):.4f} rad/s, the vectorised run {mine:.4f}")  # fmt: skip
     for f in args.tune:
         _tune(loop, f, cfg)
 
