@@ -278,7 +278,9 @@ def _clairvoyant(loop: _Loop, f: float) -> None:
           + ", ".join(out), flush=True)  # fmt: skip
 
 
-def _youla(loop: _Loop, f: float, taps: int, noise_rate: float | None, s_max: bool) -> None:
+def _youla(
+    loop: _Loop, f: float, taps: int, noise_rate: float | None, s_max: float | str | None
+) -> None:
     """Full-order LQG/LTR + an FIR Youla parameter on its innovations, by linear programme.
 
     The observer (on the full plant) sees the whole command, so its innovation ``e`` does not
@@ -286,9 +288,9 @@ def _youla(loop: _Loop, f: float, taps: int, noise_rate: float | None, s_max: bo
     delay kept) and every closed-loop map is affine in ``Q``. Minimised: the peak flap rate
     (and deflection / 0.262 x 6.98) over the six gusts; with ``noise_rate`` the rate driven
     by 3000 frames of the 0.1 px noise (seed 1, not the evaluation's seed 0) is kept below
-    it, with ``s_max`` the input sensitivity ``S_i = 1 / (1 + L)`` within the disk that keeps
-    6 dB and 45 deg on 300 frequencies from 2 Hz (a 16-gon). The controller is then
-    realised and measured like every other row.
+    it; ``s_max`` bounds the input sensitivity ``S_i = 1 / (1 + L)`` on 300 frequencies from
+    2 Hz (a 16-gon): a number its modulus, ``"disk"`` within the disk that keeps 6 dB and
+    45 deg. The controller is then realised and measured like every other row.
     """
     V = loop.V(f)
     g = loop.plants(V)
@@ -340,23 +342,32 @@ def _youla(loop: _Loop, f: float, taps: int, noise_rate: float | None, s_max: bo
         for sg in (1.0, -1.0):
             rows.append(np.hstack([sg * G[:, 1], np.zeros((G.shape[0], 1))]))
             rhs.append(noise_rate - sg * b[:, 1])
-    if s_max:
-        # abs(S_i - c) <= r, c = 0.125, r = 1.125: the loop L stays outside the disk of
-        # centre -1.1, radius 0.9, which holds [-2, -0.2] and the unit arc within 45 deg of
-        # -1, so the gain margin is at least 6 dB and the phase margin 45 deg
+    if s_max is not None:
+        # abs(S_i - c) <= r: the loop L stays outside the disk of centre -1.16, radius 0.84
+        # (the smallest on the real axis that holds [-2, -0.5] and the unit arc within 45
+        # deg of -1), so the gain margin is at least 6 dB and the phase margin 45 deg
         wg = np.linspace(2 * np.pi * 2, np.pi / loop.dt * 0.98, 300)
         zg = np.exp(1j * wg * loop.dt)
         Bd_, Cu = np.vstack([Bu, np.zeros((n, 1))]), np.hstack([np.zeros((1, n)), -K])
         S0 = 1 + _freq(Acl, Bd_, Cu, zg)[:, 0, 0]
+        a, rad = 1.16, 0.84  # L outside D(-a, rad) <=> abs(S - c_s) <= r_s
+        k2 = rad**2 - (a - 1) ** 2
+        c_s, r_s = (a - 1) / k2, np.sqrt(1 / k2 + ((a - 1) / k2) ** 2)
+        if s_max != "disk":
+            c_s, r_s = 0.0, float(s_max)
         Tvu = _freq(Acl, Bv, Cu, zg)[:, 0, 0] + 1.0
         Tde = _freq(Acl, Bd_, Ce, zg)[:, :, 0]
         coef = np.hstack([(Tvu * zg ** -(t + 1))[:, None] * Tde for t in range(taps)])
         for th in np.arange(16) * np.pi / 8:
             rot = np.exp(-1j * th)
             rows.append(np.hstack([(rot * coef).real, np.zeros((zg.size, 1))]))
-            rhs.append(1.125 * np.cos(np.pi / 16) - (rot * (S0 - 0.125)).real)
+            rhs.append(r_s * np.cos(np.pi / 16) - (rot * (S0 - c_s)).real)
     res = so.linprog(np.r_[np.zeros(nv), 1.0], A_ub=np.vstack(rows), b_ub=np.concatenate(rhs),
                      bounds=[(-1e3, 1e3)] * nv + [(0, None)], method="highs")  # fmt: skip
+    if res.status != 0:
+        print(f"{f:g} x: FIR Youla, {taps} taps: the linear programme found no point "
+              f"({res.message})", flush=True)  # fmt: skip
+        return
     q = res.x[:nv].reshape(1, nv)
     # realised: [xh, the innovations of the last taps frames]; u = -K xh + Q d
     Ac = np.zeros((n + nv, n + nv))
@@ -372,7 +383,7 @@ def _youla(loop: _Loop, f: float, taps: int, noise_rate: float | None, s_max: bo
         for x in (
             f"{taps} taps",
             "noiseless" if noise_rate is None else f"noise rate <= {noise_rate:g} (seed 1)",
-            "abs(S_i - 0.125) <= 1.125 (6 dB, 45 deg)" if s_max else "",
+            {None: "", "disk": "S_i in the 6 dB / 45 deg disk"}.get(s_max, f"abs(S_i) <= {s_max}"),
         )
         if x
     )
@@ -441,8 +452,11 @@ def _main() -> None:
         _clairvoyant(loop, f)
     if args.youla:
         for f in (1.1, 1.2):
-            _youla(loop, f, 40, None, False)
-            _youla(loop, f, 40, 1.0, True)
+            _youla(loop, f, 40, None, None)
+            _youla(loop, f, 40, None, "disk")
+            _youla(loop, f, 40, 1.0, None)
+            _youla(loop, f, 40, 1.0, 1.6)
+            _youla(loop, f, 40, 1.0, "disk")
     print("\nretained interpolated schedule over the sweep (FULL plant):")
     print("| V / V_f | abs(z) | gain margin | phase margin |")
     print("|---|---|---|---|")
