@@ -67,6 +67,8 @@ def test_suppress_writes_a_checkable_loop(run):
     # the interpolated schedule: stable over the whole sweep, its controllers written
     it = s["interpolated_schedule"]
     assert it["closed_loop_flutter_speed"] is None and max(it["sweep_spectral_radius"]) < 1
+    # each design speed's predictor noise, as set
+    assert it["noise_px"] == list(config.SuppressionConfig().schedule_noise_px)
     assert (out / f"controller_interpolated_{V:g}.npz").is_file()
     # --vision: the loop fed by tracked pixels, beside the ideal-pixel one
     v = s["vision"]
