@@ -130,6 +130,9 @@ def test_lead_settings_are_checked(tmp_path):
         ("gust_cruise_factor = 1.3", "gust_cruise_factor"),
         ("gust_factors = [0.8, 1.3]", "gust_factors"),
         ("gust_factors = []", "gust_factors"),
+        ("schedule_noise_px = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.3, -0.33, 0.1, 0.1, 0.1]",
+         "schedule_noise_px"),
+        ("schedule_noise_px = [0.1, 0.3]", "schedule_noise_px"),
     ):  # fmt: skip
         f.write_text(f"[suppression]\n{text}\n")
         with pytest.raises(ConfigError, match=rf"\[suppression\] {key}:"):
