@@ -78,33 +78,6 @@ VARIANTS = (
 LIMITS = (0.262, 6.98)
 
 
-def u_ds(H_full: float, V: float, vf: float) -> float:
-    """Model gust velocity (m/s): fixed velocity scale, ``U_ref`` halved from V_C to V_D.
-
-    Parameters
-    ----------
-    H_full : float
-        Full-scale gradient distance (m), 9.144-106.68.
-    V : float
-        Airspeed (m/s).
-    vf : float
-        Open-loop flutter speed (m/s); ``V_D = 1.2 vf``, ``V_C = 0.8 V_D``.
-
-    Returns
-    -------
-    float
-        ``U_ds,full * F(V) * V_C / 130``, ``F`` falling linearly from 1 at V_C to 0.5 at V_D.
-
-    Examples
-    --------
-    >>> round(u_ds(106.68, 1.2 * 69.584, 69.584) / u_ds(106.68, 0.96 * 69.584, 69.584), 3)
-    0.5
-    """
-    VC, VD = 0.96 * vf, 1.2 * vf
-    factor = float(np.interp(V, [VC, VD], [1.0, 0.5]))
-    return gust.design_gust_velocity(H_full) * factor * VC / 130.0
-
-
 class _Loop:
     """The plants, the flutter speed and the gusts of one configuration."""
 
@@ -125,9 +98,9 @@ class _Loop:
         """The six 1-cos gust records at ``V``."""
         out = []
         for H_full in S.CS25_GRADIENTS:
-            H = self.cfg.gust_scale * H_full
-            _, w = gust.one_minus_cosine(V, H, 2 * H / V + 1.0, self.cfg.frame_rate,
-                                         U_ds=u_ds(H_full, V, self.vf), start=0.05)  # fmt: skip
+            H, U = self.cfg.cs25_gust(H_full, V, self.vf)
+            _, w = gust.one_minus_cosine(V, H, 2 * H / V + 1.0, self.cfg.frame_rate, U_ds=U,
+                                         start=0.05)  # fmt: skip
             out.append(w[:, 0])
         return tuple(out)
 

@@ -10,7 +10,7 @@ without it, and the noise alone (no gust). Designs:
   peaks, root-bending RMS under the Dryden gust over the config's record and stationary):
   the retained frequency-shaped design (root bending weighted through a low-pass, the flap
   command through a high-pass), variants of its weights, and the unshaped LQG before it.
-  Its gusts have the consistent amplitude ``_u_ds``: a fixed velocity scale
+  Its gusts are the command's, ``SuppressionConfig.cs25_gust``: a fixed velocity scale
   V_C,model / 130 m/s and CS-25.341(a)(5)(ii)'s U_ref halved from V_C to V_D;
 * the flutter LQG/LTR of the interpolated schedule's basis at 1.1 and 1.2 x: the retained
   weights with and without the lead, the LQR flap weight raised towards the minimum-energy
@@ -112,13 +112,12 @@ FLUTTER = (
 )
 
 
-def _peaks(cfg, plants, V, k) -> tuple[float, float, float, float, float, float]:
+def _peaks(cfg, plants, V, k, vf) -> tuple[float, float, float, float, float, float]:
     """Peak abs deflection and rate: with noise, without it, the noise alone."""
     names = ["flap_deflection", "flap_rate"]
     with_n, without, longest = [0.0, 0.0], [0.0, 0.0], 0
     for H_full in S.CS25_GRADIENTS:
-        H = cfg.gust_scale * H_full
-        U = gust.design_gust_velocity(H_full) * V / cfg.gust_reference_speed
+        H, U = cfg.cs25_gust(H_full, V, vf)
         _, w = gust.one_minus_cosine(V, H, 2 * H / V + 1.0, cfg.frame_rate, U_ds=U, start=0.05)
         longest = max(longest, w.shape[0])
         for store, noise in ((with_n, cfg.noise_px), (without, 0.0)):
@@ -130,21 +129,13 @@ def _peaks(cfg, plants, V, k) -> tuple[float, float, float, float, float, float]
     return (*with_n, *without, *alone)
 
 
-def _u_ds(H_full: float, V: float, vf: float) -> float:
-    """Model gust velocity: V_C,model / 130 m/s x U_ds,full, U_ref halved from V_C to V_D."""
-    VC, VD = 0.96 * vf, 1.2 * vf  # model V_C = 0.8 V_D (CS-25.335(b)), V_D = top of the envelope
-    factor = float(np.interp(V, [VC, VD], [1.0, 0.5]))  # 1 below V_C
-    return gust.design_gust_velocity(H_full) * factor * VC / 130.0
-
-
 def _alleviation_peaks(cfg, plants, V, k, vf) -> tuple[float, ...]:
-    """Peak abs deflection and rate under ``_u_ds`` gusts: with noise, without, noise alone."""
+    """Peak abs deflection and rate under the command's CS-25 gusts: with noise, without, alone."""
     names = ["flap_deflection", "flap_rate"]
     with_n, without, longest = [0.0, 0.0], [0.0, 0.0], 0
     for H_full in S.CS25_GRADIENTS:
-        H = cfg.gust_scale * H_full
-        _, w = gust.one_minus_cosine(V, H, 2 * H / V + 1.0, cfg.frame_rate,
-                                     U_ds=_u_ds(H_full, V, vf), start=0.05)  # fmt: skip
+        H, U = cfg.cs25_gust(H_full, V, vf)
+        _, w = gust.one_minus_cosine(V, H, 2 * H / V + 1.0, cfg.frame_rate, U_ds=U, start=0.05)
         longest = max(longest, w.shape[0])
         for store, noise in ((with_n, cfg.noise_px), (without, 0.0)):
             r = gust_response(plants(V), k, w[:, 0], names, noise_px=noise)
@@ -229,7 +220,7 @@ def _row(cfg, plants, V, k, name: str, act, vf: float) -> None:
     """Print one design's margins, radius and peaks, and the fraction of the gust held."""
     m = margins(plants(V), k)
     rho = spectral_radius(plants(V), k)
-    d, r, d0, r0, dn, rn = _peaks(cfg, plants, V, k)
+    d, r, d0, r0, dn, rn = _peaks(cfg, plants, V, k, vf)
     held = min(act.max_deflection / d, act.max_rate / r)
     held0 = min(act.max_deflection / d0, act.max_rate / r0)
     print(
