@@ -38,8 +38,8 @@ from wingrom.aero.flutter import flutter
 from wingrom.experiments import suppression as S
 from wingrom.lti.simulate import discretize
 from wingrom.study.config import SuppressionConfig
-from wingrom.suppression.analysis import _dfreq as _freq
 from wingrom.suppression.analysis import closed_loop, gust_response, margins, spectral_radius
+from wingrom.suppression.analysis import discrete_frequency_response as _freq
 from wingrom.suppression.design import Controller, lead, lqg
 from wingrom.suppression.schedule import common_basis, project
 

@@ -189,8 +189,8 @@ def margins(plant: StateSpace, ctrl: Controller, n_freq: int = 4000) -> Margins:
     Bu, H = Bd[:, :nu], plant.C[:p]
     w = np.logspace(-1, np.log10(np.pi / dt * 0.999), n_freq)
     z = np.exp(1j * w * dt)
-    P = _dfreq(Ad, Bu, H, z)  # (N, p, nu)
-    K = _dfreq(ctrl.A, ctrl.B, ctrl.C, z)  # (N, nu, p)
+    P = discrete_frequency_response(Ad, Bu, H, z)  # (N, p, nu)
+    K = discrete_frequency_response(ctrl.A, ctrl.B, ctrl.C, z)  # (N, nu, p)
     Lw = -(ctrl.feedback_sign * np.einsum("kij,kjl->kil", K, P))[:, 0, 0]
     mag, ph = np.abs(Lw), np.unwrap(np.angle(Lw))
     disk = float(np.min(np.abs(1 + Lw)))
@@ -203,11 +203,34 @@ def margins(plant: StateSpace, ctrl: Controller, n_freq: int = 4000) -> Margins:
     return Margins(float(gm), float(pm), disk, w, Lw)
 
 
-def _dfreq(A: np.ndarray, B: np.ndarray, C: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """``C (z I - A)^{-1} B`` for each ``z``, shape ``(len(z), p, m)``.
+def discrete_frequency_response(
+    A: np.ndarray, B: np.ndarray, C: np.ndarray, z: np.ndarray
+) -> np.ndarray:
+    """``C (z I - A)^{-1} B`` of a discrete system at each point ``z``.
 
-    Through the eigenvectors of ``A`` when they are well conditioned (O(n) per point),
-    else one dense solve per point.
+    Through the eigenvectors of ``A`` when they are well conditioned (condition number
+    below 1e8: O(n) per point), else one dense solve per point.
+
+    Parameters
+    ----------
+    A, B, C : ndarray
+        The discrete realisation, shapes ``(n, n)``, ``(n, m)``, ``(p, n)``.
+    z : ndarray, shape (N,)
+        Points of the complex plane (``exp(j w dt)`` on the unit circle).
+
+    Returns
+    -------
+    ndarray, shape (N, p, m)
+        The transfer matrix at each point.
+
+    Examples
+    --------
+    A one-frame delay ``x+ = u, y = x`` is ``1 / z``:
+
+    >>> G = discrete_frequency_response(np.zeros((1, 1)), np.ones((1, 1)), np.ones((1, 1)),
+    ...                                 np.array([1j, 2.0]))
+    >>> np.round(G[:, 0, 0], 12).tolist()
+    [-1j, (0.5+0j)]
     """
     lam, V = np.linalg.eig(A)
     if np.linalg.cond(V) < 1e8:
