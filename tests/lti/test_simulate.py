@@ -91,3 +91,23 @@ def test_pairs_near_nyquist_and_non_normal_blocks_match_dlsim(wdt):
     yr, xr = _dlsim(sys, u, dt, x0)
     assert np.max(np.abs(y - yr)) <= 1e-10 * np.max(np.abs(yr))
     assert np.max(np.abs(x - xr)) <= 1e-10 * np.max(np.abs(xr))
+
+
+def test_discretize_keeps_its_matrices_with_the_system_and_hands_out_copies():
+    """The ZOH matrices equal the exponential of the augmented matrix (Van Loan) on every
+    call, a caller changing its copy changes nothing for the next one, and another sample
+    time or another system gets its own."""
+    import scipy.linalg as sla
+
+    rng = np.random.default_rng(3)
+    A = rng.standard_normal((5, 5)) - 4 * np.eye(5)
+    sys_ = wr.StateSpace(A, rng.standard_normal((5, 2)), rng.standard_normal((1, 5)))
+    for dt in (0.01, 0.2, 0.01):
+        M = sla.expm(np.block([[A, sys_.B], [np.zeros((2, 7))]]) * dt)
+        Ad, Bd = discretize(sys_, dt)
+        np.testing.assert_allclose(Ad, M[:5, :5], rtol=1e-12, atol=1e-14)
+        np.testing.assert_allclose(Bd, M[:5, 5:], rtol=1e-12, atol=1e-14)
+        Ad[:] = 0.0
+        Bd[:] = 0.0
+    other = wr.StateSpace(2 * A, sys_.B, sys_.C)
+    np.testing.assert_allclose(discretize(other, 0.01)[0], sla.expm(2 * A * 0.01), rtol=1e-12)

@@ -21,6 +21,7 @@ arithmetic for the input projection and the coupling).
 
 from __future__ import annotations
 
+import weakref
 from typing import Any
 
 import numpy as np
@@ -32,6 +33,10 @@ from ..errors import NonFiniteError, ShapeError, UnstableSystemError
 from .system import StateSpace, as_statespace
 
 _BLOCK = 24  # Schur states per group: the coupling inside a group is applied block by block
+
+
+#: ZOH matrices of each live system by sample time (dropped with the system).
+_ZOH: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def _triangular_zoh(sys: StateSpace, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -122,12 +127,19 @@ def discretize(sys: StateSpace, dt: float) -> tuple[np.ndarray, np.ndarray]:
     dt = positive_float(dt, "dt")
     if sys.n == 0:
         return np.zeros((0, 0)), np.zeros((0, sys.ninputs))
-    E, G = _zoh_checked(sys, dt)
-    sf = sys.schur
-    _, Z = sf.complex_form
-    DZ = Z * sf.d[:, None]
-    ZiD = Z.conj().T / sf.d[None, :]
-    return np.real(DZ @ E @ ZiD), np.real(DZ @ G)
+    # a system is immutable, and an analysis samples the same plant at the same frame
+    # period many times (loops, margins, gust runs): keep its matrices with the system
+    # (copies are returned, so a caller may change its own)
+    per_dt = _ZOH.setdefault(sys, {})
+    if dt not in per_dt:
+        E, G = _zoh_checked(sys, dt)
+        sf = sys.schur
+        _, Z = sf.complex_form
+        DZ = Z * sf.d[:, None]
+        ZiD = Z.conj().T / sf.d[None, :]
+        per_dt[dt] = (np.real(DZ @ E @ ZiD), np.real(DZ @ G))
+    Ad, Bd = per_dt[dt]
+    return Ad.copy(), Bd.copy()
 
 
 def _check_input(sys: StateSpace, u: Any) -> np.ndarray:
