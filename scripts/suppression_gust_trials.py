@@ -113,7 +113,7 @@ FLUTTER = (
 
 
 def _peaks(cfg, plants, V, k, vf) -> tuple[float, float, float, float, float, float]:
-    """Peak abs deflection and rate: with noise, without it, the noise alone."""
+    """Peak abs deflection and rate under the command's CS-25 gusts: with noise, without, alone."""
     names = ["flap_deflection", "flap_rate"]
     with_n, without, longest = [0.0, 0.0], [0.0, 0.0], 0
     for H_full in S.CS25_GRADIENTS:
@@ -127,22 +127,6 @@ def _peaks(cfg, plants, V, k, vf) -> tuple[float, float, float, float, float, fl
     r = gust_response(plants(V), k, np.zeros(longest), names, noise_px=cfg.noise_px)
     alone = [float(np.max(np.abs(r[n]))) for n in names]
     return (*with_n, *without, *alone)
-
-
-def _alleviation_peaks(cfg, plants, V, k, vf) -> tuple[float, ...]:
-    """Peak abs deflection and rate under the command's CS-25 gusts: with noise, without, alone."""
-    names = ["flap_deflection", "flap_rate"]
-    with_n, without, longest = [0.0, 0.0], [0.0, 0.0], 0
-    for H_full in S.CS25_GRADIENTS:
-        H, U = cfg.cs25_gust(H_full, V, vf)
-        _, w = gust.one_minus_cosine(V, H, 2 * H / V + 1.0, cfg.frame_rate, U_ds=U, start=0.05)
-        longest = max(longest, w.shape[0])
-        for store, noise in ((with_n, cfg.noise_px), (without, 0.0)):
-            r = gust_response(plants(V), k, w[:, 0], names, noise_px=noise)
-            for i, n in enumerate(names):
-                store[i] = max(store[i], float(np.max(np.abs(r[n]))))
-    r = gust_response(plants(V), k, np.zeros(longest), names, noise_px=cfg.noise_px)
-    return (*with_n, *without, *(float(np.max(np.abs(r[n]))) for n in names))
 
 
 def _stationary_rms(cfg, plants, V: float, k) -> float:
@@ -203,7 +187,7 @@ def _alleviation_rows(cfg, plants, vf: float, act, factors) -> None:
             rho = [spectral_radius(plants(x), k) for x in (V5, V, V9)]
             inf = 100 * (_stationary_rms(cfg, plants, V, k) / ol_inf - 1)
             for x in dict.fromkeys((V, V5, top)):
-                d, r, d0, r0, dn, rn = _alleviation_peaks(cfg, plants, x, k, vf)
+                d, r, d0, r0, dn, rn = _peaks(cfg, plants, x, k, vf)
                 held = min(act.max_deflection / d, act.max_rate / r)
                 print(
                     f"| {name} | {x / vf:.4g} x | {m5.gain_db:.2f} / {m.gain_db:.2f} dB "
