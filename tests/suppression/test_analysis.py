@@ -9,7 +9,12 @@ from wingrom.aero.section import TypicalSection
 from wingrom.errors import EstimationError
 from wingrom.lti import StateSpace
 from wingrom.suppression import lqg
-from wingrom.suppression.analysis import effort_floor, gust_response, spectral_radius
+from wingrom.suppression.analysis import (
+    effort_floor,
+    effort_floors,
+    gust_response,
+    spectral_radius,
+)
 
 
 @pytest.mark.parametrize("a", [0.5, 3.0])
@@ -42,16 +47,20 @@ def test_every_stabilising_design_needs_more_than_the_floor():
     plant = g.select(outputs=["h", "alpha", "flap_deflection", "flap_rate"])
     dt = 0.01
     names = ["flap_deflection", "flap_rate"]
-    for H in (2.0, 10.0):
-        _, w = gust.one_minus_cosine(V, H, 2 * H / V + 3.0, 1 / dt, U_ds=1.0, start=0.05)
-        floor = effort_floor(plant, w[:, 0], dt, names)
+    records = [
+        gust.one_minus_cosine(V, H, 2 * H / V + 3.0, 1 / dt, U_ds=1.0, start=0.05)[1][:, 0]
+        for H in (2.0, 10.0)
+    ]
+    together = effort_floors(plant, records, dt, names)
+    for w, floor in zip(records, together, strict=True):
+        assert floor == effort_floor(plant, w, dt, names)  # one plant, gusts one by one
         assert floor["flap_deflection"] > 0 and floor["flap_rate"] > 0
         for effort, recovery in ((1e-2, 0.0), (1.0, 0.0), (1.0, 0.1), (1e2, 0.0)):
             k = lqg(plant.select(outputs=["h", "alpha"]), dt, effort_weight=effort,
                     noise_px=1e-3, recovery=recovery)  # fmt: skip
             full = plant.select(outputs=["h", "alpha", *names])
             assert spectral_radius(full.select(outputs=["h", "alpha"]), k) < 1
-            r = gust_response(full, k, w[:, 0], names, noise_px=0.0)
+            r = gust_response(full, k, w, names, noise_px=0.0)
             for n in names:
                 assert np.max(np.abs(r[n])) >= floor[n]
 

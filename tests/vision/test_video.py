@@ -40,6 +40,15 @@ def _extra_field(path):
     return path
 
 
+def _mjpg(path, frames):
+    """Write grey ``frames`` as a 50 frames/s MJPG video (colour, as cameras write it)."""
+    w = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 50.0, frames.shape[:0:-1])
+    for f in frames:
+        w.write(cv2.cvtColor(f, cv2.COLOR_GRAY2BGR))
+    w.release()
+    return path
+
+
 def test_image_folder_is_read_in_numbered_order(tmp_path, clip):
     frames, _ = clip
     names = ["img_2.png", "img_10.png", "img_1.tif"]  # numeric, not alphabetical, order
@@ -53,11 +62,7 @@ def test_image_folder_is_read_in_numbered_order(tmp_path, clip):
 
 def test_video_file_roundtrip_and_colour_frames_become_grey(tmp_path, clip):
     frames, _ = clip
-    path = tmp_path / "v.avi"
-    w = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 50.0, frames.shape[:0:-1])
-    for f in frames:
-        w.write(cv2.cvtColor(f, cv2.COLOR_GRAY2BGR))
-    w.release()
+    path = _mjpg(tmp_path / "v.avi", frames)
     src = open_frames(path)
     got = list(src)
     assert len(got) == frames.shape[0] and got[0].ndim == 2
@@ -334,11 +339,7 @@ def test_read_ahead_gives_the_decoded_frames_in_order_from_a_thread(tmp_path, cl
     from wingrom.vision.video import read_ahead
 
     frames, _ = clip
-    path = tmp_path / "v.avi"
-    w = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 50.0, frames.shape[:0:-1])
-    for f in np.concatenate([frames] * 3):
-        w.write(cv2.cvtColor(f, cv2.COLOR_GRAY2BGR))
-    w.release()
+    path = _mjpg(tmp_path / "v.avi", np.concatenate([frames] * 3))
     direct = list(open_frames(path))
     for chunk in (1, 4, 100):
         ahead = list(read_ahead(open_frames(path), chunk=chunk, depth=1))
@@ -386,11 +387,7 @@ def test_decode_ahead_gives_the_decoded_frames_from_a_child_process(tmp_path, cl
     from wingrom.vision import decode_ahead
 
     frames, _ = clip
-    path = tmp_path / "v.avi"
-    w = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 50.0, frames.shape[:0:-1])
-    for f in np.concatenate([frames] * 3):
-        w.write(cv2.cvtColor(f, cv2.COLOR_GRAY2BGR))
-    w.release()
+    path = _mjpg(tmp_path / "v.avi", np.concatenate([frames] * 3))
     direct = list(open_frames(path))
     for slots in (2, 5, 64):  # a ring smaller and larger than the video
         ahead = list(decode_ahead(open_frames(path), slots=slots))
@@ -426,11 +423,7 @@ def test_decode_ahead_child_ends_when_its_parent_is_killed(tmp_path, clip):
     import time
 
     frames, _ = clip
-    path = tmp_path / "v.avi"
-    w = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 50.0, frames.shape[:0:-1])
-    for f in np.concatenate([frames] * 20):
-        w.write(cv2.cvtColor(f, cv2.COLOR_GRAY2BGR))
-    w.release()
+    path = _mjpg(tmp_path / "v.avi", np.concatenate([frames] * 20))
     # the parent takes one frame of a ring of 2, so the child waits for a free slot
     code = (
         "import multiprocessing as mp, sys, time\n"

@@ -26,7 +26,7 @@ from ..study.config import StudyConfig, SuppressionConfig
 from ..suppression.analysis import (
     Margins,
     closed_loop,
-    effort_floor,
+    effort_floors,
     gust_response,
     instability_speed,
     margins,
@@ -179,10 +179,10 @@ def _cs25_gusts(
                 max_rate=float(np.max(np.abs(r0["flap_rate"]))),
             )
         )
-        for H_full, H, U, w in runs:
+        floors = effort_floors(plants(V), [w for *_, w in runs], 1.0 / cfg.frame_rate, names[:2])
+        for (H_full, H, U, w), floor in zip(runs, floors, strict=True):
             r = gust_response(plants(V), k, w, names, noise_px=cfg.noise_px)
             q = gust_response(plants(V), k, w, names[:2], noise_px=0.0)
-            floor = effort_floor(plants(V), w, 1.0 / cfg.frame_rate, names[:2])
             cases.append(
                 dict(
                     factor=f,

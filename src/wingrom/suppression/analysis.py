@@ -380,12 +380,48 @@ def effort_floor(
     >>> round(effort_floor(g, np.ones(2000), 0.01, ["u_lag"])["u_lag"], 3)
     0.975
     """
+    return effort_floors(plant, [gust], dt, outputs)[0]
+
+
+def effort_floors(
+    plant: StateSpace, gusts: Sequence[np.ndarray], dt: float, outputs: Sequence[str]
+) -> list[dict[str, float]]:
+    """:func:`effort_floor` for several gusts on one plant, its eigenvectors found once.
+
+    Parameters
+    ----------
+    plant : StateSpace
+        Continuous plant, inputs ``[command, gust]``.
+    gusts : sequence of ndarray
+        Gust records, one per frame each (lengths may differ).
+    dt : float
+        Frame period (s).
+    outputs : sequence of str
+        Command-path plant outputs.
+
+    Returns
+    -------
+    list of dict
+        One ``name -> floor`` per gust, in order.
+
+    Raises
+    ------
+    EstimationError
+        As :func:`effort_floor`.
+
+    Examples
+    --------
+    >>> g = StateSpace([[1.0, 0.0], [0.0, -50.0]], [[1.0, 1.0], [50.0, 0.0]],
+    ...                [[1.0, 0.0], [0.0, 1.0]], output_names=["x", "u_lag"])
+    >>> [round(f["u_lag"], 3) for f in effort_floors(g, [np.ones(2000), 2 * np.ones(2000)],
+    ...                                              0.01, ["u_lag"])]
+    [0.975, 1.95]
+    """
     nu = 1
     if plant.B.shape[1] != 2:
         raise EstimationError(
             f"plant: the floor needs inputs [command, gust], got {plant.B.shape[1]} inputs"
         )
-    w = np.asarray(gust, float).ravel()
     Ad, Bd = discretize(plant, dt)
     idx = []
     for o in outputs:
@@ -396,12 +432,8 @@ def effort_floor(
     if np.any(Dw != 0):
         raise EstimationError("outputs: an output with a gust feed-through is not command-path")
     lam, Yl, Vr = sla.eig(Ad, left=True, right=True)
-    floors = np.zeros(len(idx))
-    on = np.flatnonzero(w)
-    if on.size == 0:
-        return {o: 0.0 for o in outputs}
-    w = w[on[0] :]  # the controller is at rest until the gust arrives
-    k = np.arange(w.size)
+    # per unstable mode: lam, |G_zu(lam) b_w / b_u| (the gust enters only through W(lam))
+    modes = []
     for j in np.flatnonzero((np.abs(lam) > 1.0) & (lam.imag >= 0)):
         l, y, v = lam[j], Yl[:, j].conj(), Vr[:, j]
         bu, bw = y @ Bd[:, 0], y @ Bd[:, 1]
@@ -417,10 +449,19 @@ def effort_floor(
         rhs = Bd[:, 0] - v * (y @ Bd[:, 0]) / (y @ v)
         X = np.linalg.lstsq(l * np.eye(Ad.shape[0]) - Ad, rhs, rcond=None)[0]
         G = C @ X + Du[:, 0]
-        W = np.sum(w * l ** (-k.astype(float)))
-        floor = (abs(l) - 1) / abs(l) * np.abs(G * bw * W / bu)
-        floors = np.maximum(floors, floor)
-    return {o: float(f) for o, f in zip(outputs, floors, strict=True)}
+        modes.append((l, (abs(l) - 1) / abs(l) * np.abs(G * bw / bu)))
+    result = []
+    for gust in gusts:
+        w = np.asarray(gust, float).ravel()
+        floors = np.zeros(len(idx))
+        on = np.flatnonzero(w)
+        if on.size:
+            w = w[on[0] :]  # the controller is at rest until the gust arrives
+            k = np.arange(w.size, dtype=float)
+            for l, scale in modes:
+                floors = np.maximum(floors, scale * abs(np.sum(w * l ** (-k))))
+        result.append({o: float(f) for o, f in zip(outputs, floors, strict=True)})
+    return result
 
 
 def plant_dt(ctrl: Controller | PerspectiveController | None, plant: StateSpace) -> float:
