@@ -92,7 +92,7 @@ def main() -> None:
         plant = np.load(args.run / f"plant_{V:g}.npz")
         ctrl = np.load(args.run / f"controller_{V:g}.npz")
         for H_full in S.CS25_GRADIENTS:
-            Vg = round(f * vf, 6)  # the run's airspeed (the file name rounds it)
+            Vg = round(f * vf, 6)  # the run's airspeed (the file name rounds it further)
             H, U = cfg.cs25_gust(H_full, Vg, vf)
             _, w = gust.one_minus_cosine(
                 Vg, H, 2 * H / Vg + args.tail, cfg.frame_rate, U_ds=U, start=0.05

@@ -97,6 +97,10 @@ def test_design_speed_factor_halves_the_reference_gust_at_the_dive_speed():
     assert gust.design_speed_factor(130.0, 130.0, 162.5) == 1.0
     assert gust.design_speed_factor(162.5, 130.0, 162.5) == pytest.approx(0.5, abs=1e-15)
     assert gust.design_speed_factor(146.25, 130.0, 162.5) == pytest.approx(0.75, abs=1e-15)
+    # a speed rounded to a micro-m/s just above V_D is V_D; anything further is refused
+    assert gust.design_speed_factor(162.500001, 130.0, 162.5) == 0.5
+    with pytest.raises(wr.WingromError, match=r"^V:"):
+        gust.design_speed_factor(162.5 * (1 + 2e-6), 130.0, 162.5)
     with pytest.raises(wr.WingromError, match=r"^V:"):
         gust.design_speed_factor(170.0, 130.0, 162.5)
     with pytest.raises(wr.WingromError, match=r"^V_C:"):

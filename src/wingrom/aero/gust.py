@@ -422,8 +422,8 @@ def design_speed_factor(V: float, V_C: float, V_D: float) -> float:
     Raises
     ------
     WingromError
-        For a non-positive speed, ``V_C >= V_D`` or ``V`` above ``V_D`` (the rule
-        defines no gust there).
+        For a non-positive speed, ``V_C >= V_D`` or ``V`` above ``V_D`` by more than
+        1e-6 of it (the rule defines no gust there; closer is ``V_D``).
 
     References
     ----------
@@ -445,7 +445,9 @@ def design_speed_factor(V: float, V_C: float, V_D: float) -> float:
         raise WingromError(
             f"V_C: the design cruise speed {V_C:g} must lie below the dive speed V_D {V_D:g}"
         )
-    if V > V_D * (1 + 1e-12):
+    # an airspeed within 1e-6 of V_D (relative) is V_D: speeds written to a micro-m/s (the
+    # commands round them so) must not fall outside the rule by their last digit
+    if V > V_D * (1 + 1e-6):
         raise WingromError(
             f"V: {V:g} is above the design dive speed V_D = {V_D:g}, where CS-25.341 "
             "defines no gust; raise V_D or analyse lower speeds"
