@@ -44,6 +44,21 @@ def test_freqresp_matches_dense_solve():
     np.testing.assert_allclose(g.freqresp(w), ref, rtol=1e-10, atol=1e-13 * np.abs(ref).max())
 
 
+@pytest.mark.parametrize("descriptor", [True, False])
+def test_shifted_is_s_e_minus_a_on_the_union_pattern(descriptor):
+    """A with a band E lacks (offset 3), E with entries A lacks: ``s E - A`` exactly, as
+    SciPy's sparse arithmetic gives it, at complex, real and zero points."""
+    g = _random_descriptor(n=60)
+    if not descriptor:
+        g = SparseStateSpace(g.A, g.B, g.C)
+    for s in (2.5j, -0.3 + 7j, 4.0, 0.0):
+        ref = (s * g.E_or_identity - g.A).toarray()
+        got = g.shifted(s)
+        assert sp.isspmatrix_csc(got) and got.has_sorted_indices
+        np.testing.assert_array_equal(got.toarray(), ref)
+        assert np.iscomplexobj(got.data) == isinstance(s, complex)
+
+
 def test_poles_near_zero_are_the_rails_slowest():
     g = _random_descriptor(complex_poles=False)
     lam = sla.eigvals(g.A.toarray(), g.E.toarray())

@@ -619,13 +619,12 @@ def _quadrature_band(
     from scipy.integrate import quad_vec
 
     n, m = B.shape
-    E, A = sys.E_or_identity, sys.A
     count = [0]
     Bc, Cc = B.astype(complex), CT.astype(complex)
 
     def f(nu: float) -> np.ndarray:
         count[0] += 1
-        lu = sparse_lu((1j * nu) * E - A, "sys.A", f"j nu E - A at nu={nu:.6g}")
+        lu = sparse_lu(sys.shifted(1j * nu), "sys.A", f"j nu E - A at nu={nu:.6g}")
         return np.concatenate([lu.solve(Bc).real.ravel(), lu.solve(Cc, trans="T").real.ravel()])
 
     total = np.zeros(n * (m + CT.shape[1]))
@@ -734,7 +733,7 @@ def band_factors(
         before = (bb.V.shape[1], bc.V.shape[1])
         for nu in nodes:
             cplx = nu != 0.0
-            M = (1j * nu) * E - A if cplx else -A
+            M = sys.shifted(1j * nu) if cplx else -A
             lu = sparse_lu(M, "sys.A", f"j nu E - A at nu={nu:.6g}")
             for basis, tr in ((bb, "N"), (bc, "T")):
                 X = lu.solve(basis.F.astype(complex) if cplx else basis.F, trans=tr)

@@ -82,10 +82,9 @@ def _panel_factors(
     c: float | None,
 ) -> list[np.ndarray]:
     """``Z`` with ``Z Z^T`` the Gauss rule of ``(1/pi) int Re x x^H d nu`` per side."""
-    E, A = sys.E_or_identity, sys.A
     out: list[list[np.ndarray]] = [[] for _ in rhs]
     for x, w in zip(*_nodes(lo, hi, c), strict=True):
-        lu = sparse_lu((1j * x) * E - A, "sys.A", f"j nu E - A at nu={x:.6g}")
+        lu = sparse_lu(sys.shifted(1j * x), "sys.A", f"j nu E - A at nu={x:.6g}")
         s = np.sqrt(w / np.pi)
         for i, (F, tr) in enumerate(zip(rhs, trans, strict=True)):
             X = lu.solve(F.astype(complex), trans="T" if tr else "N")

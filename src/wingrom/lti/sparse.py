@@ -15,6 +15,7 @@ never form. :meth:`SparseStateSpace.to_dense` and :func:`as_sparse` convert betw
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -48,6 +49,14 @@ def _sparse_square(x: Any, name: str, n: int | None = None) -> sp.csc_matrix:
     return M
 
 
+@functools.lru_cache(maxsize=8)
+def _probe_vector(n: int) -> np.ndarray:
+    """The fixed random right-hand side of :func:`_solve_probe_is_benign` (read-only)."""
+    b = np.random.default_rng(0).standard_normal(n)
+    b.flags.writeable = False
+    return b
+
+
 def _solve_probe_is_benign(lu: spla.SuperLU, M: sp.spmatrix) -> bool:
     """Whether one solve proves the pivots of ``lu`` are far from the ``eps`` threshold.
 
@@ -61,7 +70,7 @@ def _solve_probe_is_benign(lu: spla.SuperLU, M: sp.spmatrix) -> bool:
     n = M.shape[0]
     if n == 0:
         return True
-    b = np.random.default_rng(0).standard_normal(n)
+    b = _probe_vector(n)
     x = lu.solve(b)
     data = M.data
     scale = float(np.max(np.abs(data))) if data.size else 0.0
@@ -331,6 +340,43 @@ class SparseStateSpace:
         """
         return self.E if self.E is not None else sp.identity(self.n, format="csc")
 
+    @cached_property
+    def _pencil(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Pattern of ``s E - A`` and the values of ``E`` and ``A`` on it (see :meth:`shifted`)."""
+        # j E - A holds E's entries in its imaginary part and -A's in its real part: its
+        # pattern is exactly the union of both, as nothing can cancel
+        T = sp.csc_matrix(1j * self.E_or_identity - self.A)
+        T.sort_indices()
+        return T.indices, T.indptr, np.ascontiguousarray(T.data.imag), -T.data.real
+
+    def shifted(self, s: complex) -> sp.csc_matrix:
+        """``s E - A`` as a CSC matrix, on the one sparsity pattern of ``A`` and ``E``.
+
+        The solvers factor this matrix at hundreds to thousands of points (frequency
+        responses, quadrature nodes); the pattern is found once, so each point costs one
+        array operation instead of a sparse sum. The entries are those of ``s * E - A``.
+
+        Parameters
+        ----------
+        s : complex
+            The point.
+
+        Returns
+        -------
+        scipy.sparse.csc_matrix
+            Complex ``n x n`` (real when ``s`` is real).
+
+        Examples
+        --------
+        >>> import scipy.sparse as sp
+        >>> g = SparseStateSpace(sp.diags([-1.0, -2.0]), np.ones((2, 1)), np.ones((1, 2)))
+        >>> g.shifted(1j).diagonal().tolist()
+        [(1+1j), (2+1j)]
+        """
+        indices, indptr, e, a = self._pencil
+        data = s * e - a if isinstance(s, complex) else float(s) * e - a
+        return sp.csc_matrix((data, indices, indptr), shape=(self.n, self.n))
+
     def e_solve(self, X: np.ndarray, trans: bool = False) -> np.ndarray:
         """``E^{-1} X`` (or ``E^{-T} X``) by the factorisation made on construction.
 
@@ -393,10 +439,9 @@ class SparseStateSpace:
         if not np.all(np.isfinite(s)):
             raise NonFiniteError("s: frequencies must be finite")
         out = np.empty((self.noutputs, self.ninputs, s.size), dtype=complex)
-        E = self.E_or_identity
         left = self.noutputs < self.ninputs
         for k, sk in enumerate(s):
-            lu = sparse_lu(sk * E - self.A, "s", f"s E - A at s={sk:.6g}")
+            lu = sparse_lu(self.shifted(complex(sk)), "s", f"s E - A at s={sk:.6g}")
             if left:
                 X = lu.solve(np.ascontiguousarray(self.C.T, dtype=complex), trans="T")
                 out[:, :, k] = X.T @ self.B + self.D
