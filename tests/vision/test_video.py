@@ -416,6 +416,37 @@ def test_decode_ahead_raises_a_decoding_error_after_the_frames_before_it(tmp_pat
     assert len(got) == 2
 
 
+def test_decode_ahead_after_opencv_used_its_thread_pool(tmp_path):
+    """The parent has run OpenCV with a pool of threads (a blur on a large image) before it
+    forks the decoder: the child must still decode every frame. It once waited forever,
+    resizing in the child a pool whose threads only the parent has; a fresh interpreter
+    makes the pool's state the one this test sets up."""
+    import subprocess
+
+    code = (
+        "import time, numpy as np, cv2\n"
+        "from wingrom.vision import decode_ahead, open_frames\n"
+        f"d = {str(tmp_path)!r}\n"
+        "for k in range(3):\n"
+        "    cv2.imwrite(f'{d}/f{k}.png', np.full((4, 6), 40 * k, np.uint8))\n"
+        "cv2.setNumThreads(2)\n"
+        "img = np.random.default_rng(0).random((2000, 2000)).astype(np.float32)\n"
+        "for _ in range(5):\n"
+        "    cv2.GaussianBlur(img, (15, 15), 3)\n"
+        "time.sleep(0.5)  # the pool's threads now wait for work\n"
+        "print([int(f[0, 0]) for f in decode_ahead(open_frames(d), slots=2)], cv2.getNumThreads())\n"
+    )
+    try:
+        out = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, timeout=120
+        )
+    except subprocess.TimeoutExpired:
+        raise AssertionError("decode_ahead never finished after OpenCV ran its pool") from None
+    assert out.returncode == 0, out.stderr
+    # every frame, in order, and the parent's pool size is back
+    assert out.stdout.split() == ["[0,", "40,", "80]", "2"], out.stdout
+
+
 def test_decode_ahead_child_ends_when_its_parent_is_killed(tmp_path, clip):
     import os
     import signal

@@ -490,7 +490,9 @@ def _decode_child(
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent stops the child
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler
-    cv2.setNumThreads(1)
+    # OpenCV's thread pool must not be touched here: the parent forked with it set to one
+    # thread (sequential, no pool), and resizing the pool of a forked child waits forever on
+    # the condition variables of the parent's pool threads, which the child does not have
     try:
         for f in frames:
             while True:
@@ -527,7 +529,16 @@ def _decode_ahead(frames: FrameSource, slots: int) -> Iterator[np.ndarray]:
         name="wingrom-decode",
         daemon=True,
     )
-    child.start()
+    # the child inherits OpenCV's thread pool without its threads (fork copies only the
+    # calling thread): with one thread OpenCV runs sequentially and never uses the pool
+    # (cv2.setNumThreads), so the child is forked in that state and the parent's pool is
+    # restored at once
+    threads = cv2.getNumThreads()
+    cv2.setNumThreads(1)
+    try:
+        child.start()
+    finally:
+        cv2.setNumThreads(threads)
     try:
         while True:
             try:
