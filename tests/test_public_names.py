@@ -72,13 +72,17 @@ def test_the_checker_sees_a_private_import(tmp_path):
 
 
 def test_import_wingrom_does_not_load_matplotlib():
-    """Reducing a StateSpace needs no plotting: the report layer loads on first use."""
+    """Reducing a StateSpace needs no plotting: the report layer loads on first use. Nor
+    does it need ``scipy.signal`` or ``scipy.stats`` (about a second of every command's
+    start): they load where a function uses them."""
     import os
     import subprocess
     import sys
 
     code = (
         "import sys, wingrom as wr; assert 'matplotlib' not in sys.modules, 'loaded'; "
+        "heavy = [m for m in ('scipy.signal', 'scipy.stats') if m in sys.modules]; "
+        "assert not heavy, heavy; "
         "wr.report.write_report; assert 'matplotlib' in sys.modules"
     )
     env = {**os.environ, "PYTHONPATH": str(SRC)}

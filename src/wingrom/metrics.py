@@ -33,7 +33,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import scipy.signal as ss
 
 from .checks import integer, positive_float, real_matrix
 from .checks import ndim as _ndim
@@ -69,6 +68,13 @@ def rms(e: Any, skip: int = 0, *, ignore_nan: bool = False) -> float:
     """
     sq = np.asarray(e, dtype=float)[skip:] ** 2
     return float(np.sqrt(np.nanmean(sq) if ignore_nan else np.mean(sq)))
+
+
+def _correlate(e: np.ndarray) -> np.ndarray:
+    """Full autocorrelation sum of ``e`` by FFT (``scipy.signal.correlate``)."""
+    from scipy.signal import correlate  # loads much of SciPy: here, not on `import wingrom`
+
+    return correlate(e, e, mode="full", method="fft")
 
 
 def _pair(y_true: Any, y_red: Any) -> tuple[np.ndarray, np.ndarray, bool]:
@@ -239,7 +245,7 @@ def error_autocorrelation(
         e = b[:, j] - a[:, j]
         if demean:
             e = e - e.mean()
-        full = ss.correlate(e, e, mode="full", method="fft")[N - 1 :]
+        full = _correlate(e)[N - 1 :]
         r0 = full[0]
         acf = full / r0 if r0 > 0 else np.where(np.arange(N) == 0, 1.0, 0.0)
         within = float(np.mean(np.abs(acf[1 : max_lag + 1]) <= bound))
@@ -322,7 +328,7 @@ def ljung_box(y_true: Any, y_red: Any, *, lags: int = 25) -> LjungBox | list[Lju
     for j in range(a.shape[1]):
         e = b[:, j] - a[:, j]
         e = e - e.mean()
-        full = ss.correlate(e, e, mode="full", method="fft")[N - 1 : N + h]
+        full = _correlate(e)[N - 1 : N + h]
         if full[0] <= 0:
             res.append(LjungBox(0.0, 1.0, h, 1.0))
             continue
@@ -380,7 +386,9 @@ def psd(y: Any, rate: float, *, nperseg: int | None = None) -> tuple[np.ndarray,
     if nperseg is None:
         nperseg = min(y.shape[0], 1024)
     nperseg = integer(nperseg, "nperseg", low=8, high=y.shape[0])
-    f, P = ss.welch(y, fs=rate, nperseg=nperseg, axis=0)
+    from scipy.signal import welch
+
+    f, P = welch(y, fs=rate, nperseg=nperseg, axis=0)
     return f, P
 
 

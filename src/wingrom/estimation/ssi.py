@@ -37,7 +37,6 @@ from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
-from scipy import stats
 
 from ..checks import integer, positive_float
 from ..errors import EstimationError, ShapeError
@@ -571,6 +570,8 @@ def ssi_cov(
     clusters = _cluster(poles, rows, crit, len(orders))
     labels = {}
     modes = []
+    from scipy import stats  # loads much of SciPy: here, not on `import wingrom`
+
     t = stats.t.ppf(0.5 + level / 2, blocks - 1)
     for c, members in enumerate(clusters):
         for io, j in members.items():

@@ -25,7 +25,6 @@ from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
-from scipy import stats
 
 from .. import estimation as est
 from ..aero import gust
@@ -238,6 +237,8 @@ def two_step(
         xf = est.kalman_filter(model, z).x
     skip = min(int(camera.rate), xf.shape[0] // 4)
     md = instrumental_modes(xf[skip:], dt, blocks=BLOCKS)
+    from scipy import stats  # loads much of SciPy: here, not on `import wingrom`
+
     t = stats.t.ppf(0.975, BLOCKS - 1)
     out = []
     for f, d, sd in zip(md.frequency, md.damping, md.damping_std, strict=True):

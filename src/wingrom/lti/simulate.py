@@ -26,7 +26,6 @@ from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
-import scipy.signal as ss
 
 from ..checks import positive_float, real_matrix
 from ..errors import NonFiniteError, ShapeError, UnstableSystemError
@@ -257,6 +256,8 @@ def simulate(
 
 def _first_order(e: complex, r: np.ndarray, w0: complex) -> np.ndarray:
     """``w[k+1] = e w[k] + r[k]`` from ``w[0] = w0``, over the whole record."""
+    import scipy.signal as ss  # loads much of SciPy: here, not on `import wingrom`
+
     w = np.empty(r.shape[0], dtype=np.result_type(e, r, w0))
     w[0] = w0
     if r.shape[0] > 1:

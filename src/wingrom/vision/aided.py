@@ -44,7 +44,6 @@ from typing import Any
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
-from scipy.stats import chi2
 
 from ..checks import finite_float, integer, positive_float
 from ..errors import WingromError
@@ -540,6 +539,8 @@ def gate_threshold(probability: float) -> float:
     probability = finite_float(probability, "gate_probability")
     if not 0 < probability < 1:
         raise WingromError(f"gate_probability: must lie in (0, 1), got {probability}")
+    from scipy.stats import chi2  # loads much of SciPy: here, not on `import wingrom`
+
     return float(chi2.ppf(probability, 2))
 
 
