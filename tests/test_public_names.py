@@ -73,7 +73,7 @@ def test_the_checker_sees_a_private_import(tmp_path):
 
 def test_import_wingrom_does_not_load_matplotlib():
     """Reducing a StateSpace needs no plotting: the report layer loads on first use. Nor
-    does it need ``scipy.signal`` or ``scipy.stats`` (about a second of every command's
+    does it need ``scipy.signal`` or ``scipy.stats`` (most of SciPy, at every command's
     start): they load where a function uses them."""
     import os
     import subprocess

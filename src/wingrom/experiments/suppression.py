@@ -239,8 +239,13 @@ def _cs25_gusts(
         floor_peak_rate=floor_r,
         # the largest fraction of these gusts ANY controller could keep within the limits
         # (null when the plant is stable at every gust speed: no floor)
-        fraction_held_at_floor=(
-            min(act.max_deflection / floor_d, act.max_rate / floor_r) if floor_r > 0 else None
+        fraction_held_at_floor=min(
+            (
+                lim / fl
+                for lim, fl in ((act.max_deflection, floor_d), (act.max_rate, floor_r))
+                if fl > 0
+            ),
+            default=None,
         ),
         fraction_held_without_noise=float(held_gust),
         noise_only=noise_only,

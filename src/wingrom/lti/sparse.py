@@ -374,7 +374,7 @@ class SparseStateSpace:
         [(1+1j), (2+1j)]
         """
         indices, indptr, e, a = self._pencil
-        data = s * e - a if isinstance(s, complex) else float(s) * e - a
+        data = complex(s) * e - a if np.iscomplexobj(s) else float(s) * e - a
         return sp.csc_matrix((data, indices, indptr), shape=(self.n, self.n))
 
     def e_solve(self, X: np.ndarray, trans: bool = False) -> np.ndarray:

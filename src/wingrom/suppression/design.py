@@ -568,6 +568,33 @@ class OutputWeight:
     order: int = 1
 
 
+def _sections(order: Any, name: str) -> int:
+    """The number of first-order filter sections, an integer >= 1, or raise naming ``name``."""
+    if isinstance(order, bool) or not isinstance(order, int) or order < 1:
+        raise WingromError(f"{name}: the number of filter sections, >= 1, got {order!r}")
+    return order
+
+
+def _lowpass_chain(wc: float, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``k`` low-pass sections in series and the taps that make them a high-pass.
+
+    ``l_1' = wc (v - l_1)``, ``l_i' = wc (l_{i-1} - l_i)``, so ``l_i = (wc / (s + wc))^i v``;
+    returned as ``A_l`` (``k x k``) and ``b_l`` (``l' = A_l l + b_l v``), and the taps
+    ``t_i = binom(k, i) (-1)^i`` with ``(s / (s + wc))^k v = (1 - wc / (s + wc))^k v = v +
+    t @ l``.
+    """
+    A = np.zeros((k, k))
+    for i in range(k):
+        A[i, i] = -wc
+        if i:
+            A[i, i - 1] = wc
+    b = np.zeros(k)
+    if k:
+        b[0] = wc
+    taps = np.array([math.comb(k, i) * (-1) ** i for i in range(1, k + 1)], dtype=float)
+    return A, b, taps
+
+
 def frequency_weighted(plant: StateSpace, n_measured: int, weights: Any) -> StateSpace:
     """The plant with frequency-weighted regulated outputs, for :func:`lqg`.
 
@@ -641,30 +668,24 @@ def frequency_weighted(plant: StateSpace, n_measured: int, weights: Any) -> Stat
             )
         g = np.sqrt(_weight(w.weight, "weight", zero=True))
         wc = 2 * np.pi * positive_float(w.corner_hz, "corner_hz", allow_zero=True)
-        if isinstance(w.order, bool) or not isinstance(w.order, int) or w.order < 1:
-            raise WingromError(f"order: the number of filter sections, >= 1, got {w.order!r}")
+        order = _sections(w.order, "order")
         if w.highpass and wc == 0:
             raise WingromError("corner_hz: a high-pass needs a corner > 0 Hz")
         j = plant.output_names.index(w.output)
         c, d = plant.C[j], plant.D[j]
-        k = 0 if wc == 0 else w.order
-        # sections l_1' = wc (y - l_1), l_i' = wc (l_{i-1} - l_i): l_i = (wc / (s + wc))^i y
+        k = 0 if wc == 0 else order
+        # the sections filter y = c x + d u (_lowpass_chain)
+        A_l, b_l, taps = _lowpass_chain(wc, k)
         a = np.zeros((k, n + nf + k))
         b = np.zeros((k, m))
-        for s in range(k):
-            col = n + nf + s
-            a[s, col] = -wc
-            if s == 0:
-                a[s, :n] = wc * c
-                b[s] = wc * d
-            else:
-                a[s, col - 1] = wc
+        a[:, n + nf :] = A_l
+        if k:
+            a[0, :n] = b_l[0] * c
+            b[0] = b_l[0] * d
         row = np.zeros(n + nf + k)
         if k and w.highpass:
-            # (s / (s + wc))^k = (1 - wc / (s + wc))^k = sum_i binom(k, i) (-1)^i LP^i
             row[:n] = c
-            for s in range(1, k + 1):
-                row[n + nf + s - 1] = math.comb(k, s) * (-1) ** s
+            row[n + nf :] = taps
             dr = d
         elif k:
             row[n + nf + k - 1] = 1.0
@@ -784,21 +805,16 @@ disturbance_cov, max_order
     """
     q = _weight(highpass_weight, "highpass_weight", zero=True)
     wc = 2 * np.pi * positive_float(highpass_hz, "highpass_hz")
-    k = highpass_order
-    if isinstance(k, bool) or not isinstance(k, int) or k < 1:
-        raise WingromError(f"highpass_order: the number of filter sections, >= 1, got {k!r}")
+    k = _sections(highpass_order, "highpass_order")
     if plant.ninputs < 1:
         raise OrderError("plant: has no command input")
     n, m = plant.n, plant.ninputs
+    A_l, b_l, taps = _lowpass_chain(wc, k)  # driven by the command
     A = np.zeros((n + k, n + k))
     A[:n, :n] = plant.A
+    A[n:, n:] = A_l
     B = np.vstack([plant.B, np.zeros((k, m))])
-    for s in range(k):
-        A[n + s, n + s] = -wc
-        if s == 0:
-            B[n, 0] = wc
-        else:
-            A[n + s, n + s - 1] = wc
+    B[n:, 0] = b_l
     aug = StateSpace(
         A,
         B,
@@ -830,8 +846,7 @@ disturbance_cov, max_order
     H, Cz = aug.C[:p], aug.C[p:]
     Qx = base.meta["state_weight"] * H.T @ H + float(performance_weight) * Cz.T @ Cz
     e = np.zeros(n + k)  # F u = u + e @ [x, l]
-    for s in range(1, k + 1):
-        e[n + s - 1] = math.comb(k, s) * (-1) ** s
+    e[n:] = taps
     Q = Qx + q * np.outer(e, e)
     S = q * e[:, None]
     R = np.array([[base.meta["effort_weight"] + q]])
